@@ -1,0 +1,83 @@
+cmake_minimum_required(VERSION 3.25)
+project(dunes VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(DUNES_WERROR "Treat compiler warnings as errors" OFF)
+option(DUNES_BUILD_TESTS "Build the test suite" ON)
+option(DUNES_BUILD_BENCH "Build the benchmarks" ON)
+
+# Every dependency is a Debian package (see scripts/setup).
+find_package(Eigen3 REQUIRED)
+find_package(netCDF REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+
+set(DUNES_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(DUNES_WERROR)
+  list(APPEND DUNES_WARNINGS -Werror)
+endif()
+
+# Version string with the git commit, for `dunes --version` and output metadata.
+execute_process(
+  COMMAND git describe --always --dirty --abbrev=12
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  OUTPUT_VARIABLE DUNES_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT DUNES_GIT_COMMIT)
+  set(DUNES_GIT_COMMIT "unknown")
+endif()
+configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
+
+add_library(dunes_core
+  ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
+  src/grid.cpp
+  src/physics/shear.cpp
+  src/physics/bubble.cpp
+  src/physics/transport.cpp
+  src/physics/saturation.cpp
+  src/physics/exner.cpp
+  src/physics/avalanche.cpp
+  src/physics/stability.cpp
+  src/model.cpp
+  src/initial.cpp
+  src/integrators/explicit.cpp
+  src/simulation.cpp
+  src/progress.cpp
+  src/fields.cpp
+  src/io/param_table.cpp
+  src/io/scene.cpp
+  src/io/netcdf.cpp
+  src/io/output.cpp
+  src/io/profile_reader.cpp
+  src/run.cpp
+)
+add_library(dunes::core ALIAS dunes_core)
+target_include_directories(dunes_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(dunes_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE PkgConfig::FFTW3 netCDF::netcdf tomlplusplus::tomlplusplus)
+target_compile_options(dunes_core PRIVATE ${DUNES_WARNINGS})
+
+add_executable(dunes src/cli/main.cpp)
+target_link_libraries(dunes PRIVATE dunes_core CLI11::CLI11)
+target_compile_options(dunes PRIVATE ${DUNES_WARNINGS})
+
+if(DUNES_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(DUNES_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,31 @@
+#pragma once
+// Initial bed profiles on the non-erodible floor h_ne = 0.
+#include <vector>
+
+#include "dunes/grid.hpp"
+#include "dunes/params.hpp"
+
+namespace dunes {
+
+struct InitialBed {
+  std::vector<double> h;     // bed elevation (m)
+  std::vector<double> floor; // non-erodible floor h_ne (m)
+};
+
+// Cross-section (m^2) of a heap of `mass` (kg) spread over a channel of `width` (m).
+double heap_cross_section(double mass, double grain_density, double packing, double width);
+
+// Builds the initial bed of a scene: a uniform sand layer plus a triangular heap, a Gaussian
+// hill H exp(-((x - x0)/L)^2), a sinusoid of the given wavelength and amplitude, or a flat bed.
+// Profiles read from a file are handled by io/profile_reader.hpp.
+InitialBed make_initial_bed(const Grid1D& grid, const InitialParams& init,
+                            const GrainParams& grains);
+
+// Height and base length of a symmetric triangular heap from the initial parameters: two of
+// height, length and cross-section (from mass) fix the third.
+struct HeapShape {
+  double height, length;
+};
+HeapShape heap_shape(const InitialParams& init, const GrainParams& grains);
+
+} // namespace dunes

@@ -1,0 +1,49 @@
+#pragma once
+// Explicit time stepping of a model: the three-stage strong-stability-preserving Runge-Kutta
+// scheme of Shu & Osher (SSP-RK3). Each stage is a forward-Euler step whose fluxes are limited to
+// the sand available above the floor, and the stages are convex combinations, so the step keeps
+// h >= h_ne and conserves sand exactly; avalanches are a projection after the step.
+#include <cstddef>
+#include <vector>
+
+#include "dunes/model.hpp"
+
+namespace dunes {
+
+// The evolving state. Everything a restart needs to continue exactly.
+struct State {
+  double time = 0.0;            // s
+  std::vector<double> h;        // bed elevation (m), cells
+  double sand_in = 0.0;         // bulk volume per unit width that entered (m^2)
+  double sand_out = 0.0;        // bulk volume per unit width that left (m^2)
+  long steps = 0;
+  long flux_evaluations = 0;
+};
+
+struct StepControl {
+  double cfl = 0.8;              // fraction of the linear stability limit (physics/stability.hpp)
+  double max_dh = 0.5e-3;        // largest height change allowed in one step (m)
+  double max_dt = 10.0;          // s
+};
+
+struct StepReport {
+  double dt = 0.0;
+  double dt_stability = 0.0; // the stability limit that step had
+  AvalancheReport avalanche;
+};
+
+class ExplicitStepper {
+public:
+  explicit ExplicitStepper(std::size_t nx);
+
+  // Advances `state` by one step of at most `dt_limit` seconds (the caller's next event).
+  StepReport step(ProfileModel& model, State& state, const StepControl& control, double dt_limit);
+
+private:
+  // One forward-Euler stage from h_from into h_to with fluxes q (already limited for dt).
+  void euler(const ProfileModel& model, const std::vector<double>& h_from, double dt,
+             std::vector<double>& h_to);
+  std::vector<double> q_, dhdt_, h1_, h2_;
+};
+
+} // namespace dunes

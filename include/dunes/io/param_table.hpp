@@ -1,0 +1,60 @@
+#pragma once
+// The one table of scene parameters: name, section, type, units, defaults (for water and for
+// air), allowed range, meaning and physics.md section. It drives the scene checks, `dunes check`,
+// the output metadata and the documentation.
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "dunes/params.hpp"
+
+namespace dunes {
+
+using Value = std::variant<bool, long, double, std::string>;
+
+enum class Kind { boolean, integer, real, text, choice };
+
+struct Range {
+  double min = -1e300, max = 1e300;
+  bool min_open = false, max_open = false;
+  bool contains(double v) const;
+  std::string describe() const; // e.g. "(0, 0.1]"
+};
+
+struct ParamSpec {
+  std::string_view section;
+  std::string_view key;
+  Kind kind;
+  std::string_view units;
+  Value water_default;
+  Value air_default;
+  Range range;                 // integer and real
+  std::string_view choices;    // choice: "a|b|c"
+  std::string_view meaning;
+  std::string_view reference;  // physics.md section
+  std::function<void(SceneParams&, const Value&)> set;
+  std::function<Value(const SceneParams&)> get;
+
+  std::string name() const; // "section.key"
+  std::string allowed() const; // human description of the allowed values
+};
+
+std::span<const ParamSpec> parameter_table();
+const ParamSpec* find_parameter(std::string_view section, std::string_view key);
+bool is_section(std::string_view section);
+
+// The closest known name to a misspelt one (edit distance), or nothing if none is close.
+std::optional<std::string> suggest_key(std::string_view section, std::string_view key);
+std::optional<std::string> suggest_section(std::string_view section);
+
+// A value as the scene file would write it (strings quoted, reals round-tripping).
+std::string format_value(const Value& v);
+
+// The defaults of every parameter for a fluid.
+SceneParams default_parameters(Fluid fluid);
+
+} // namespace dunes

@@ -1,0 +1,20 @@
+#pragma once
+// Reads an initial profile from a netCDF file written by an earlier run (or by hand: a variable
+// h(time, x) or h(x) and a coordinate x in m).
+#include <string>
+#include <vector>
+
+#include "dunes/grid.hpp"
+
+namespace dunes {
+
+struct ReadProfile {
+  std::vector<double> h;
+  double time = 0.0; // s, time of the record read (0 without a time axis)
+};
+
+// Reads record `time_index` (-1: the last) of h from `path` and checks that its grid matches:
+// the same number of cells and the same spacing. Errors name the file and initial.file.
+ReadProfile read_profile(const std::string& path, long time_index, const Grid1D& grid);
+
+} // namespace dunes

@@ -1,0 +1,112 @@
+#pragma once
+// Typed, validated parameters of a scene, in SI units. They are filled from a scene file through
+// the parameter table (io/param_table.hpp), which holds every key's units, default, allowed range
+// and meaning; the defaults below only make a default-constructed struct usable in tests and
+// match the table's "water" column (physics.md §9.1).
+#include <string>
+
+#include "dunes/grid.hpp"
+
+namespace dunes {
+
+enum class Fluid { water, air };
+enum class TransportLaw { mpm, aeolian };
+enum class SaturationScheme { exponential, implicit_upwind };
+enum class InitialShape { flat, heap, gaussian, sinusoid, file };
+
+struct GridParams {
+  std::size_t nx = 4096;
+  double length = 6.0; // m
+  Boundary boundary = Boundary::periodic;
+};
+
+struct GrainParams {
+  double diameter = 1.15e-3;  // d (m)
+  double density = 2500.0;    // rho_p (kg/m^3)
+  double packing = 0.60;      // phi, bulk volume fraction (-)
+};
+
+struct FlowParams {
+  Fluid fluid = Fluid::water;
+  double density = 1000.0;    // rho_f (kg/m^3)
+  double viscosity = 1.0e-6;  // nu (m^2/s)
+  double u_star = 0.103;      // undisturbed shear velocity (m/s)
+  int direction = 1;          // s_f: +1, -1, or 0 (stopped)
+  double u_threshold_tc = 0.007; // u_th entering t_c only (physics.md §8.1), m/s
+  double influx_fraction = 0.0;  // open domains: upwind influx over the saturated flat-bed flux
+};
+
+struct ShearParams {
+  double A = 6.0;   // Kroy's symmetric coefficient (physics.md §2.1)
+  double B = 0.4;   // Kroy's asymmetric coefficient (physics.md §2.1)
+  bool bubble = true;
+  double separation_angle_deg = 30.0; // lee slope that starts a bubble (physics.md §3)
+  double reattachment_slope = 0.25;   // c, steepest slope of the separating streamline (§3)
+};
+
+struct TransportParams {
+  TransportLaw law = TransportLaw::mpm;
+  double threshold_shields = 0.047;  // theta_t, the transport threshold (not u_th of t_c)
+  double mpm_coefficient = 8.0;      // Meyer-Peter-Mueller prefactor (§4.2)
+  double mpm_exponent = 1.5;         // Meyer-Peter-Mueller exponent (§4.2)
+  double aeolian_coefficient = 8.0;  // Omega of q_s/Q = Omega sqrt(theta_t)(theta - theta_t)
+  double slope_mu = 0.5;             // mu of the slope-threshold correction (§4.3)
+  bool slope_correction = true;
+  double saturation_length_drag = 4.4; // L_sat / L_drag (§4.1)
+  double saturation_length = 0.0;      // L_sat (m); 0 = from saturation_length_drag
+  SaturationScheme scheme = SaturationScheme::exponential;
+  double floor_ramp_diameters = 1.0; // sand cover (in d) below which erosion fades out (§4.4)
+};
+
+struct AvalancheParams {
+  bool enabled = true;
+  double static_angle_deg = 26.0;  // theta_stat, glass beads in water (§5.2, §9.1)
+  double dynamic_angle_deg = 24.0; // theta_dyn
+  int max_sweeps = 200;
+};
+
+struct TimeParams {
+  double duration = 600.0;     // s of simulated time
+  double cfl = 0.8;            // fraction of the linear stability limit of the stepper
+  double max_dh_diameters = 0.5; // cap on the largest height change per step, in d
+  double max_dt = 10.0;        // s
+  long max_steps = 100000000;
+};
+
+struct InitialParams {
+  InitialShape shape = InitialShape::heap;
+  double height = 0.073;       // m (heap, Gaussian) ; 0 = from mass and length
+  double length = 0.390;       // m (heap base length, Gaussian width L in exp(-(x/L)^2))
+  double mass = 0.0;           // kg (heap); 0 = from height and length
+  double channel_width = 0.09; // m, converts a heap's mass into a cross-section
+  double centre = 0.0;         // m; 0 = the middle of the domain
+  double sand_thickness = 0.0; // uniform sand layer on the floor (m)
+  double amplitude = 1e-5;     // sinusoid amplitude (m)
+  double wavelength = 0.1;     // sinusoid wavelength (m), must divide a periodic domain
+  std::string file;            // netCDF profile to start from
+  long time_index = -1;        // record of that file (-1 = last)
+};
+
+struct OutputParams {
+  std::string file = "dunes_out.nc";
+  double every = 10.0;          // s of simulated time between records
+  double progress_every = 5.0;  // s of wall time between log lines
+};
+
+struct ModelParams {
+  GridParams grid;
+  GrainParams grains;
+  FlowParams flow;
+  ShearParams shear;
+  TransportParams transport;
+  AvalancheParams avalanche;
+};
+
+struct SceneParams {
+  ModelParams model;
+  TimeParams time;
+  InitialParams initial;
+  OutputParams output;
+};
+
+} // namespace dunes

@@ -1,0 +1,18 @@
+#pragma once
+// Mass conservation, physics.md §5.1 and §10.4: dh/dt = -(q[j+1] - q[j]) / dx with bulk face
+// fluxes q (m^2/s), so that the sum of h dx changes only through the boundary faces.
+#include <span>
+
+namespace dunes {
+
+// dh_i/dt from face fluxes q[0..n].
+void exner_tendency(std::span<const double> q, double dx, std::span<double> dhdt);
+
+// Limits the face fluxes of a flow in +x so that an explicit step of length dt cannot take any
+// cell below its non-erodible floor: q[i+1] <= q[i] + cover_i dx / dt. Fluxes are only reduced,
+// so the update stays conservative; on a ring the wrap face is revisited until it agrees.
+// Returns the number of faces limited.
+std::size_t limit_to_sand_cover(std::span<double> q, std::span<const double> cover, double dx,
+                                double dt, bool periodic);
+
+} // namespace dunes

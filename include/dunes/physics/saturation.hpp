@@ -1,0 +1,28 @@
+#pragma once
+// Flux saturation, physics.md §4.1 and §10.3: L_sat dq/dx = q_s - q, integrated upwind along the
+// flow (+x) from cell-centred q_s to face fluxes, with erosion switched off where the sand cover
+// on the non-erodible floor is exhausted (§4.4).
+#include <cstddef>
+#include <span>
+
+#include "dunes/params.hpp"
+
+namespace dunes {
+
+struct SaturationSettings {
+  double cells_per_length;  // epsilon = dx / L_sat
+  SaturationScheme scheme;
+  double erosion_ramp;      // sand cover (m) below which erosion fades linearly to zero
+};
+
+// Fraction of the cell's relaxation q_out - q_in = beta (q_s - q_in) that one cell applies:
+// beta = 1 - exp(-eps) (exact for piecewise-constant q_s) or eps / (1 + eps) (implicit upwind).
+double relaxation_weight(const SaturationSettings& s);
+
+// Face fluxes q[0..n] from q_s[0..n-1] and the sand cover h - h_ne of each cell.
+// Open domain: q[0] = influx is given. Ring: q[0] = q[n] is solved for (the sweep is affine in
+// q[0], so a Newton step on the periodicity condition closes it exactly, §10.3).
+void relax_flux(std::span<const double> q_sat, std::span<const double> cover,
+                const SaturationSettings& s, bool periodic, double influx, std::span<double> q);
+
+} // namespace dunes

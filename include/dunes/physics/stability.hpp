@@ -1,0 +1,35 @@
+#pragma once
+// Linear stability of a flat sand bed, physics.md §6: the continuous dispersion relation (§6.1),
+// the exact one of the discrete scheme (§6.3), and from it the explicit step limit.
+#include <complex>
+#include <cstddef>
+
+namespace dunes {
+
+struct LinearBed {
+  double A, B;          // shear coefficients (§2.1)
+  double Q_tau;         // tau0 dq_s/dtau at tau0, bulk flux (m^2/s)
+  double L_sat;         // m
+  double slope_term;    // (tau_t/tau0)/mu = 1/(mu r^2); 0 without slope correction
+};
+
+// omega(k) of §6.1 for h ~ exp(i(kx - omega t)), flow in +x: growth rate Im, phase speed Re/k.
+std::complex<double> omega_continuous(const LinearBed& bed, double k);
+
+// omega(k) of the discrete scheme of §6.3 on a grid of spacing dx: spectral shear kernel,
+// central-difference slope term, upwind relaxation with weight beta = q_out - q_in over q_s - q_in
+// per cell (see saturation.hpp).
+std::complex<double> omega_discrete(const LinearBed& bed, double k, double dx, double beta);
+
+// Largest |omega| over the modes of an n-cell grid: the spectral radius of the linearised
+// operator dh/dt = L h, which bounds the explicit step.
+double spectral_radius(const LinearBed& bed, std::size_t n, double dx, double beta);
+
+// Radius of the largest half-disc {|z| <= R, Re z <= 0} inside the stability region of the
+// three-stage SSP Runge-Kutta scheme (sqrt(3), its reach along the imaginary axis).
+inline constexpr double ssprk3_stability_radius = 1.7320508075688772;
+
+// Amplification factor of one SSP-RK3 step for dh/dt = lambda h, z = lambda dt.
+std::complex<double> ssprk3_amplification(std::complex<double> z);
+
+} // namespace dunes

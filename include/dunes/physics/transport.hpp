@@ -1,0 +1,44 @@
+#pragma once
+// Saturated sand flux laws, physics.md §4.2, with the slope-threshold correction of §4.3.
+// Fluxes are bulk-volume fluxes per unit width (m^2/s): grain volume over packing (§5.1).
+#include "dunes/params.hpp"
+
+namespace dunes {
+
+// Derived scales of a scene (physics.md §1, §4.1).
+struct Scales {
+  double density_ratio;     // s = rho_p / rho_f
+  double drag_length;       // L_drag = s d (m)
+  double saturation_length; // L_sat (m)
+  double tau0;              // undisturbed stress rho_f u*^2 (Pa)
+  double tau_threshold;     // transport threshold stress (Pa), from theta_t
+  double shields;           // theta of the undisturbed flow
+  double u_threshold;       // transport threshold shear velocity (m/s)
+};
+Scales derive_scales(const ModelParams& p);
+Scales derive_scales(const ModelParams& p, double u_star);
+
+class SaturatedFlux {
+public:
+  explicit SaturatedFlux(const ModelParams& p);
+
+  // q_s(tau, slope): bulk flux (m^2/s) for stress tau (Pa) on a bed of slope dh/dx taken along the
+  // flow (positive uphill). The threshold rises uphill, tau_t (1 + slope/mu) (§4.3), never below 0.
+  double operator()(double tau, double slope) const;
+
+  // d q_s / d tau at zero slope (m^2/s/Pa): sets the linear response Q_tau = tau0 q_s'(tau0) (§6.1).
+  double derivative(double tau) const;
+
+  double threshold_stress() const { return tau_t_; }
+
+private:
+  // q_s as a function of the excess stress over the (slope-corrected) threshold.
+  double of_excess(double excess) const;
+  TransportLaw law_;
+  double tau_t_;       // Pa
+  double inv_mu_;      // 1/mu, 0 without slope correction
+  double prefactor_;   // law-dependent, see transport.cpp
+  double exponent_;
+};
+
+} // namespace dunes

@@ -1,0 +1,42 @@
+#pragma once
+// Wiring of one run: scene -> initial bed -> model -> simulation with its output writer and
+// progress. The CLI, tests and benchmarks use these; the physics knows nothing of them.
+#include <string>
+
+#include "dunes/initial.hpp"
+#include "dunes/io/scene.hpp"
+#include "dunes/model.hpp"
+
+namespace dunes {
+
+struct RunOptions {
+  std::string output_path;   // empty: the scene's output.file
+  bool overwrite = false;    // replace an existing output file
+  std::string command_line;  // recorded in the output
+  bool progress = true;      // progress lines on stderr
+};
+
+struct RunSummary {
+  double end_time = 0.0;     // s
+  long steps = 0;
+  double wall_seconds = 0.0;
+  double initial_volume = 0.0; // m^2 per unit width
+  double final_volume = 0.0;
+  double sand_in = 0.0, sand_out = 0.0;
+  double mass_error = 0.0;   // |V - V0 - in + out| / V0
+  std::string output_path;
+  std::size_t records = 0;
+};
+
+// The initial bed of a scene, read from initial.file where the scene says so.
+InitialBed initial_bed(const Scene& scene);
+
+// Sum of (h - h_ne) dx, compensated so that its own round-off stays far below 1e-12 (m^2).
+double sand_volume(std::span<const double> h, std::span<const double> floor, double dx);
+
+RunSummary run_scene(const Scene& scene, const RunOptions& options);
+
+// What `dunes check` prints: the effective parameters and the derived scales.
+std::string describe_scene(const Scene& scene);
+
+} // namespace dunes

@@ -1,0 +1,124 @@
+#include "dunes/io/netcdf.hpp"
+
+#include <netcdf.h>
+
+namespace dunes::nc {
+
+File::File(const std::string& path, Mode mode) : path_(path) {
+  int status = NC_NOERR;
+  switch (mode) {
+  case Mode::create_new:
+    status = nc_create(path.c_str(), NC_NETCDF4 | NC_NOCLOBBER, &id_);
+    break;
+  case Mode::overwrite:
+    status = nc_create(path.c_str(), NC_NETCDF4 | NC_CLOBBER, &id_);
+    break;
+  case Mode::read:
+    status = nc_open(path.c_str(), NC_NOWRITE, &id_);
+    break;
+  }
+  if (status != NC_NOERR) {
+    id_ = -1;
+    throw Error(path + ": " + nc_strerror(status));
+  }
+}
+
+File::~File() {
+  if (id_ >= 0)
+    nc_close(id_);
+}
+
+File::File(File&& other) noexcept : path_(std::move(other.path_)), id_(other.id_) {
+  other.id_ = -1;
+}
+
+void File::check(int status, const std::string& what) const {
+  if (status != NC_NOERR)
+    throw Error(path_ + ": " + what + ": " + nc_strerror(status));
+}
+
+int File::define_dimension(const std::string& name, std::size_t length) {
+  int dim = -1;
+  check(nc_def_dim(id_, name.c_str(), length == 0 ? NC_UNLIMITED : length, &dim),
+        "defining dimension " + name);
+  return dim;
+}
+
+int File::define_variable(const std::string& name, int type, const std::vector<int>& dims) {
+  int var = -1;
+  check(nc_def_var(id_, name.c_str(), type, static_cast<int>(dims.size()), dims.data(), &var),
+        "defining variable " + name);
+  return var;
+}
+
+void File::put_attribute(int var, const std::string& name, const std::string& value) {
+  check(nc_put_att_text(id_, var, name.c_str(), value.size(), value.c_str()),
+        "writing attribute " + name);
+}
+
+void File::put_attribute(int var, const std::string& name, double value) {
+  check(nc_put_att_double(id_, var, name.c_str(), NC_DOUBLE, 1, &value),
+        "writing attribute " + name);
+}
+
+void File::end_definitions() { check(nc_enddef(id_), "ending definitions"); }
+void File::sync() { check(nc_sync(id_), "flushing"); }
+
+void File::write(int var, std::span<const std::size_t> start, std::span<const std::size_t> count,
+                 const double* data) {
+  check(nc_put_vara_double(id_, var, start.data(), count.data(), data), "writing");
+}
+
+void File::write(int var, std::span<const std::size_t> start, std::span<const std::size_t> count,
+                 const int* data) {
+  check(nc_put_vara_int(id_, var, start.data(), count.data(), data), "writing");
+}
+
+bool File::has_variable(const std::string& name) const {
+  int var = -1;
+  return nc_inq_varid(id_, name.c_str(), &var) == NC_NOERR;
+}
+
+int File::variable(const std::string& name) const {
+  int var = -1;
+  check(nc_inq_varid(id_, name.c_str(), &var), "no variable '" + name + "'");
+  return var;
+}
+
+std::size_t File::dimension_length(const std::string& name) const {
+  int dim = -1;
+  check(nc_inq_dimid(id_, name.c_str(), &dim), "no dimension '" + name + "'");
+  std::size_t len = 0;
+  check(nc_inq_dimlen(id_, dim, &len), "dimension " + name);
+  return len;
+}
+
+std::vector<std::size_t> File::variable_shape(int var) const {
+  int ndims = 0;
+  check(nc_inq_varndims(id_, var, &ndims), "variable rank");
+  std::vector<int> dims(static_cast<std::size_t>(ndims));
+  check(nc_inq_vardimid(id_, var, dims.data()), "variable dimensions");
+  std::vector<std::size_t> shape;
+  for (int d : dims) {
+    std::size_t len = 0;
+    check(nc_inq_dimlen(id_, d, &len), "dimension length");
+    shape.push_back(len);
+  }
+  return shape;
+}
+
+void File::read(int var, std::span<const std::size_t> start, std::span<const std::size_t> count,
+                double* data) const {
+  check(nc_get_vara_double(id_, var, start.data(), count.data(), data), "reading");
+}
+
+std::string File::text_attribute(int var, const std::string& name) const {
+  std::size_t len = 0;
+  if (nc_inq_attlen(id_, var, name.c_str(), &len) != NC_NOERR)
+    return "";
+  std::string value(len, '\0');
+  check(nc_get_att_text(id_, var, name.c_str(), value.data()), "attribute " + name);
+  return value;
+}
+
+} // namespace dunes::nc

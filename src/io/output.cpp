@@ -1,0 +1,130 @@
+#include "dunes/io/output.hpp"
+
+#include <netcdf.h>
+
+#include <array>
+#include <stdexcept>
+
+#include "dunes/fields.hpp"
+#include "dunes/io/scene.hpp"
+#include "dunes/version.hpp"
+
+namespace dunes {
+
+std::span<const double> Snapshot::field(std::string_view name) const {
+  if (name == "h")
+    return h;
+  if (name == "h_flow")
+    return h_flow;
+  if (name == "tau")
+    return tau;
+  if (name == "q")
+    return q;
+  throw std::out_of_range("snapshot has no field " + std::string(name));
+}
+
+double Snapshot::series(std::string_view name) const {
+  if (name == "flow_direction")
+    return flow_direction;
+  if (name == "u_star")
+    return u_star;
+  if (name == "sand_volume")
+    return sand_volume;
+  if (name == "sand_in")
+    return sand_in;
+  if (name == "sand_out")
+    return sand_out;
+  if (name == "dt")
+    return dt;
+  if (name == "steps")
+    return steps;
+  throw std::out_of_range("snapshot has no series " + std::string(name));
+}
+
+OutputWriter::OutputWriter(const std::string& path, const Grid1D& grid,
+                           std::span<const double> floor, const Scene& scene, const RunInfo& info)
+    : file_(path, info.overwrite ? nc::Mode::overwrite : nc::Mode::create_new), nx_(grid.nx) {
+  const int time_dim = file_.define_dimension("time", 0);
+  const int x_dim = file_.define_dimension("x", grid.nx);
+  const int face_dim = file_.define_dimension("x_face", grid.nx + 1);
+
+  auto coordinate = [&](const char* name, int dim, const char* long_name) {
+    const int v = file_.define_variable(name, NC_DOUBLE, {dim});
+    file_.put_attribute(v, "units", "m");
+    file_.put_attribute(v, "axis", "X");
+    file_.put_attribute(v, "long_name", long_name);
+    return v;
+  };
+  const int x_var = coordinate("x", x_dim, "streamwise position of cell centres");
+  const int face_var = coordinate("x_face", face_dim, "streamwise position of cell faces");
+  file_.put_attribute(face_var, "axis", "X");
+  time_var_ = file_.define_variable("time", NC_DOUBLE, {time_dim});
+  file_.put_attribute(time_var_, "units", "seconds since 2000-01-01 00:00:00");
+  file_.put_attribute(time_var_, "calendar", "proleptic_gregorian");
+  file_.put_attribute(time_var_, "axis", "T");
+  file_.put_attribute(time_var_, "long_name", "simulated time since the start of the run "
+                                              "(the reference date is a stand-in for t = 0)");
+  const int floor_var = file_.define_variable("h_floor", NC_DOUBLE, {x_dim});
+  file_.put_attribute(floor_var, "units", "m");
+  file_.put_attribute(floor_var, "long_name", "non-erodible floor elevation");
+
+  for (const auto& f : output_fields()) {
+    std::vector<int> dims{time_dim};
+    if (f.location == FieldLocation::cell)
+      dims.push_back(x_dim);
+    if (f.location == FieldLocation::face)
+      dims.push_back(face_dim);
+    const int v = file_.define_variable(std::string(f.name), NC_DOUBLE, dims);
+    file_.put_attribute(v, "units", std::string(f.units));
+    file_.put_attribute(v, "long_name", std::string(f.long_name));
+    if (!f.standard_name.empty())
+      file_.put_attribute(v, "standard_name", std::string(f.standard_name));
+    vars_.emplace_back(std::string(f.name), v);
+  }
+
+  file_.put_attribute(nc::global, "Conventions", "CF-1.8");
+  file_.put_attribute(nc::global, "title", "dunes run of " + scene.source);
+  file_.put_attribute(nc::global, "source", version_string());
+  file_.put_attribute(nc::global, "command_line", info.command_line);
+  file_.put_attribute(nc::global, "scene_file", scene.source);
+  file_.put_attribute(nc::global, "scene_text", scene.text);
+  std::string overrides;
+  for (const auto& o : scene.overrides)
+    overrides += (overrides.empty() ? "" : " ") + o;
+  file_.put_attribute(nc::global, "scene_overrides", overrides);
+  for (const auto& [name, value] : scene.effective())
+    file_.put_attribute(nc::global, "param:" + name, value);
+  file_.end_definitions();
+
+  std::vector<double> x(grid.nx), xf(grid.nx + 1);
+  for (std::size_t i = 0; i < grid.nx; ++i)
+    x[i] = grid.x_centre(i);
+  for (std::size_t j = 0; j <= grid.nx; ++j)
+    xf[j] = grid.x_face(j);
+  const std::array<std::size_t, 1> start{0}, n_cells{grid.nx}, n_faces{grid.nx + 1};
+  file_.write(x_var, start, n_cells, x.data());
+  file_.write(face_var, start, n_faces, xf.data());
+  file_.write(floor_var, start, n_cells, floor.data());
+  file_.sync();
+}
+
+void OutputWriter::write(const Snapshot& s) {
+  const std::array<std::size_t, 2> start{records_, 0};
+  const std::array<std::size_t, 2> one{1, 1};
+  file_.write(time_var_, std::span(start).first(1), std::span(one).first(1), &s.time);
+  for (const auto& [name, var] : vars_) {
+    const FieldInfo& f = field_info(name);
+    if (f.location == FieldLocation::series) {
+      const double v = s.series(name);
+      file_.write(var, std::span(start).first(1), std::span(one).first(1), &v);
+    } else {
+      const auto data = s.field(name);
+      const std::array<std::size_t, 2> count{1, data.size()};
+      file_.write(var, start, count, data.data());
+    }
+  }
+  ++records_;
+  file_.sync();
+}
+
+} // namespace dunes

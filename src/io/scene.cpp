@@ -1,0 +1,295 @@
+#include "dunes/io/scene.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "dunes/initial.hpp"
+#include "dunes/io/param_table.hpp"
+
+namespace dunes {
+
+namespace {
+
+struct Where {
+  std::string source;
+  long line = 0, column = 0;
+  std::string prefix() const {
+    if (line <= 0)
+      return source + ": ";
+    return source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
+  }
+};
+
+Where where(const std::string& source, const toml::node& node) {
+  const auto& s = node.source();
+  return {source, static_cast<long>(s.begin.line), static_cast<long>(s.begin.column)};
+}
+
+[[noreturn]] void fail(const Where& w, const std::string& message) {
+  throw SceneError(w.prefix() + message);
+}
+
+std::string written(const toml::node& node) {
+  std::ostringstream out;
+  if (auto* s = node.as_string())
+    out << '"' << s->get() << '"';
+  else if (node.is_table())
+    out << "(a table)";
+  else if (node.is_array())
+    out << "(an array)";
+  else
+    node.visit([&](const auto& v) { out << v; });
+  return out.str();
+}
+
+[[noreturn]] void reject(const ParamSpec& spec, const toml::node& node, const Where& w,
+                         const std::string& why) {
+  fail(w, "[" + std::string(spec.section) + "] " + std::string(spec.key) + " = " + written(node) +
+              ": " + why + "; allowed: " + spec.allowed());
+}
+
+// Checks one value against its table entry and returns it typed.
+Value convert(const ParamSpec& spec, const toml::node& node, const Where& w) {
+  auto reject = [&](const std::string& why) { dunes::reject(spec, node, w, why); };
+  switch (spec.kind) {
+  case Kind::boolean:
+    if (auto* b = node.as_boolean())
+      return b->get();
+    dunes::reject(spec, node, w, "not a boolean");
+  case Kind::integer: {
+    auto* i = node.as_integer();
+    if (!i)
+      reject(node.is_floating_point() ? "not an integer" : "not a number");
+    const long v = static_cast<long>(i->get());
+    if (!spec.range.contains(static_cast<double>(v)))
+      reject("out of range");
+    return v;
+  }
+  case Kind::real: {
+    double v = 0.0;
+    if (auto* f = node.as_floating_point())
+      v = f->get();
+    else if (auto* i = node.as_integer())
+      v = static_cast<double>(i->get());
+    else
+      reject("not a number");
+    if (!std::isfinite(v))
+      reject("not a finite number");
+    if (!spec.range.contains(v))
+      reject("out of range");
+    return v;
+  }
+  case Kind::text:
+    if (auto* s = node.as_string())
+      return std::string(s->get());
+    dunes::reject(spec, node, w, "not a string");
+  case Kind::choice: {
+    auto* s = node.as_string();
+    if (!s)
+      reject("not a string");
+    const std::string value(s->get());
+    std::string_view rest = spec.choices;
+    while (true) {
+      const auto bar = rest.find('|');
+      if (rest.substr(0, bar) == value)
+        return value;
+      if (bar == std::string_view::npos)
+        break;
+      rest.remove_prefix(bar + 1);
+    }
+    dunes::reject(spec, node, w, "not a known choice");
+  }
+  }
+  dunes::reject(spec, node, w, "unsupported kind");
+}
+
+const ParamSpec& lookup(const std::string& section, const std::string& key, const Where& w) {
+  if (!is_section(section)) {
+    const auto hint = suggest_section(section);
+    fail(w, "unknown section [" + section + "]" +
+                (hint ? "; did you mean [" + *hint + "]?" : ""));
+  }
+  const ParamSpec* spec = find_parameter(section, key);
+  if (!spec) {
+    const auto hint = suggest_key(section, key);
+    fail(w, "[" + section + "] unknown key '" + key + "'" +
+                (hint ? "; did you mean '" + *hint + "'?" : ""));
+  }
+  return *spec;
+}
+
+struct Checker {
+  const Scene& scene;
+  std::vector<std::pair<std::string, Where>> locations; // where each explicit key was set
+
+  bool given(const std::string& name) const {
+    for (const auto& [n, w] : locations)
+      if (n == name)
+        return true;
+    return false;
+  }
+  Where at(const std::string& name) const {
+    for (const auto& [n, w] : locations)
+      if (n == name)
+        return w;
+    return {scene.source};
+  }
+  [[noreturn]] void contradiction(const std::string& key, const std::string& why) const {
+    fail(at(key), key + ": " + why);
+  }
+
+  void run() const {
+    const auto& p = scene.params;
+    const auto& m = p.model;
+    if (m.avalanche.dynamic_angle_deg > m.avalanche.static_angle_deg)
+      contradiction("avalanche.dynamic_angle_deg",
+                    "the dynamic angle must not exceed avalanche.static_angle_deg");
+    if (m.grid.boundary == Boundary::periodic && m.flow.influx_fraction > 0.0)
+      contradiction("flow.influx_fraction",
+                    "an influx needs grid.boundary = \"open\" (a ring has no inlet)");
+    if (given("transport.saturation_length") && given("transport.saturation_length_drag"))
+      contradiction("transport.saturation_length",
+                    "give either transport.saturation_length or saturation_length_drag, not both");
+    if (!(m.grains.density > m.flow.density))
+      contradiction("grains.density", "grains must be denser than the fluid (flow.density)");
+    const auto& init = p.initial;
+    const double L = m.grid.length;
+    if (init.centre > L)
+      contradiction("initial.centre", "lies outside the domain [0, grid.length]");
+    if (init.shape == InitialShape::heap) {
+      if (init.mass > 0.0) {
+        const int n = int(given("initial.height")) + int(given("initial.length"));
+        if (n != 1)
+          contradiction("initial.mass",
+                        "a heap of given mass needs exactly one of initial.height and "
+                        "initial.length");
+      } else if (!(init.height > 0.0 && init.length > 0.0)) {
+        contradiction("initial.height",
+                      "a heap needs a height and a length > 0, or a mass with one of them");
+      }
+      const HeapShape heap = heap_shape(init, m.grains);
+      if (heap.length >= L)
+        contradiction("initial.length", "the heap is longer than the domain");
+    }
+    if (init.shape == InitialShape::gaussian && !(init.length > 0.0))
+      contradiction("initial.length", "a Gaussian hill needs a width > 0");
+    if (init.shape == InitialShape::sinusoid && m.grid.boundary == Boundary::periodic) {
+      const double waves = L / init.wavelength;
+      if (std::abs(waves - std::round(waves)) > 1e-9 * waves || std::round(waves) < 1)
+        contradiction("initial.wavelength",
+                      "a whole number of wavelengths must fit the ring of grid.length = " +
+                          format_value(L) + " m");
+    }
+    if (init.shape == InitialShape::file && init.file.empty())
+      contradiction("initial.shape", "shape = \"file\" needs initial.file");
+    if (init.shape != InitialShape::file && given("initial.file"))
+      contradiction("initial.file", "is only read with initial.shape = \"file\"");
+  }
+};
+
+} // namespace
+
+std::vector<std::pair<std::string, std::string>> Scene::effective() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& spec : parameter_table())
+    out.emplace_back(spec.name(), format_value(spec.get(params)));
+  return out;
+}
+
+Scene parse_scene(const std::string& text, const std::string& source,
+                  const std::vector<std::string>& overrides) {
+  toml::table table;
+  try {
+    table = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    const auto& s = e.source();
+    fail({source, static_cast<long>(s.begin.line), static_cast<long>(s.begin.column)},
+         "TOML syntax error: " + std::string(e.description()));
+  }
+
+  Scene scene;
+  scene.source = source;
+  scene.text = text;
+  scene.overrides = overrides;
+
+  // The fluid picks the defaults of all other keys, so it is read first.
+  Fluid fluid = Fluid::water;
+  if (auto* node = table.at_path("flow.fluid").node()) {
+    const ParamSpec& spec = *find_parameter("flow", "fluid");
+    fluid = std::get<std::string>(convert(spec, *node, where(source, *node))) == "air"
+                ? Fluid::air
+                : Fluid::water;
+  }
+  scene.params = default_parameters(fluid);
+
+  Checker checker{scene, {}};
+  auto assign = [&](const ParamSpec& spec, const Value& v, const Where& w) {
+    spec.set(scene.params, v);
+    scene.explicit_keys.push_back(spec.name());
+    checker.locations.emplace_back(spec.name(), w);
+  };
+
+  for (const auto& [section_key, section_node] : table) {
+    const std::string section(section_key.str());
+    const Where w = where(source, section_node);
+    auto* entries = section_node.as_table();
+    if (!entries) {
+      const auto hint = suggest_key("", section);
+      fail(w, "'" + section + "' must be inside a section such as [grid]" +
+                  (hint ? "; did you mean '" + *hint + "'?" : ""));
+    }
+    for (const auto& [key, node] : *entries) {
+      const Where kw = where(source, node);
+      const ParamSpec& spec = lookup(section, std::string(key.str()), kw);
+      assign(spec, convert(spec, node, kw), kw);
+    }
+  }
+
+  for (const auto& item : overrides) {
+    const Where w{"--set " + item};
+    const auto eq = item.find('=');
+    const auto dot = item.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+      fail(w, "expected section.key=value");
+    const std::string section = item.substr(0, dot);
+    const std::string key = item.substr(dot + 1, eq - dot - 1);
+    const std::string raw = item.substr(eq + 1);
+    const ParamSpec& spec = lookup(section, key, w);
+    toml::table parsed;
+    try {
+      parsed = toml::parse("v = " + raw);
+    } catch (const toml::parse_error&) {
+      // A bare word is taken as a string for string keys: --set initial.shape=heap.
+      parsed = toml::table{{"v", raw}};
+    }
+    if (spec.kind == Kind::text || spec.kind == Kind::choice)
+      if (!parsed["v"].is_string())
+        parsed = toml::table{{"v", raw}};
+    if (spec.name() == "flow.fluid")
+      fail(w, "the fluid must be set in the scene file, where it selects the defaults");
+    assign(spec, convert(spec, *parsed.get("v"), w), w);
+  }
+
+  checker.run();
+  return scene;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in)
+    throw SceneError(path + ": cannot read the scene file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  Scene scene = parse_scene(buffer.str(), path, overrides);
+  // Relative input files are relative to the scene file's directory.
+  auto& file = scene.params.initial.file;
+  if (!file.empty() && std::filesystem::path(file).is_relative())
+    file = (std::filesystem::path(path).parent_path() / file).lexically_normal().string();
+  return scene;
+}
+
+} // namespace dunes

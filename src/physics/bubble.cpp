@@ -1,0 +1,99 @@
+#include "dunes/physics/bubble.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dunes {
+
+BubbleCubic bubble_cubic(double h0, double s0, double c) {
+  const double a = s0 / c;
+  const double L = (3.0 * h0 / (2.0 * c)) * (1.0 + a / 4.0 + a * a / 8.0);
+  BubbleCubic b{h0, s0, 0.0, 0.0, L};
+  if (L > 0.0) {
+    b.a3 = 2.0 * h0 / (L * L * L) + s0 / (L * L);
+    b.a2 = -3.0 * h0 / (L * L) - 2.0 * s0 / L;
+  }
+  return b;
+}
+
+namespace {
+
+struct Ring {
+  std::size_t n;
+  bool periodic;
+  // Index `offset` cells downstream of i, or n when it leaves an open domain.
+  std::size_t ahead(std::size_t i, std::size_t offset) const {
+    const std::size_t j = i + offset;
+    if (periodic)
+      return j % n;
+    return j < n ? j : n;
+  }
+  std::size_t behind(std::size_t i) const { return i > 0 ? i - 1 : (periodic ? n - 1 : n); }
+};
+
+// The lowest bed downstream of the brink, searched until the bed rises above the brink again or
+// the bubble hung from the running minimum would have reattached.
+double bubble_base(std::span<const double> h, double dx, const Ring& ring, std::size_t brink,
+                   double reattachment_slope) {
+  const double top = h[brink];
+  double base = top;
+  for (std::size_t off = 1; off < ring.n; ++off) {
+    const std::size_t j = ring.ahead(brink, off);
+    if (j == ring.n || h[j] > top)
+      break;
+    base = std::min(base, h[j]);
+    // A flat-brink bubble is at most 1.5 h0/c (x 1.2 for steep brinks) long (§3).
+    const double longest = 1.8 * (top - base) / reattachment_slope;
+    if (static_cast<double>(off) * dx > longest)
+      break;
+  }
+  return base;
+}
+
+} // namespace
+
+std::size_t separation_envelope(std::span<const double> h, double dx, bool periodic,
+                                const BubbleSettings& s, std::span<double> surface,
+                                std::span<unsigned char> in_bubble) {
+  const std::size_t n = h.size();
+  const Ring ring{n, periodic};
+  std::copy(h.begin(), h.end(), surface.begin());
+  std::fill(in_bubble.begin(), in_bubble.end(), 0);
+  const double steep = s.separation_slope * dx; // height drop over one cell at the brink slope
+
+  auto lee_drop = [&](std::size_t i) {
+    const std::size_t j = ring.ahead(i, 1);
+    return j == n ? 0.0 : h[i] - h[j];
+  };
+
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (in_bubble[i] || lee_drop(i) <= steep)
+      continue;
+    const std::size_t up = ring.behind(i);
+    if (up != n && lee_drop(up) > steep)
+      continue; // i is on the slip face, not at its top
+    const double base = bubble_base(h, dx, ring, i, s.reattachment_slope);
+    const double h0 = h[i] - base;
+    // Brink slope from the face upstream, bounded so the cubic stays a bubble (§10.7).
+    const double s0 = up == n ? 0.0
+                              : std::clamp((h[i] - h[up]) / dx, -s.reattachment_slope,
+                                           s.reattachment_slope);
+    const BubbleCubic cubic = bubble_cubic(h0, s0, s.reattachment_slope);
+    ++count;
+    for (std::size_t off = 1;; ++off) {
+      const double xi = static_cast<double>(off) * dx;
+      const std::size_t j = ring.ahead(i, off);
+      if (xi >= cubic.length || j == n || j == i)
+        break;
+      const double top = base + cubic(xi);
+      if (top <= h[j])
+        break; // the cubic cuts the bed: the bubble ends here
+      surface[j] = top;
+      in_bubble[j] = 1;
+    }
+  }
+  return count;
+}
+
+} // namespace dunes

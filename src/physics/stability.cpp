@@ -1,0 +1,42 @@
+#include "dunes/physics/stability.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace dunes {
+
+namespace {
+using cplx = std::complex<double>;
+constexpr cplx I{0.0, 1.0};
+} // namespace
+
+cplx omega_continuous(const LinearBed& bed, double k) {
+  const double a = bed.A;
+  const double b = bed.A * bed.B - bed.slope_term;
+  const double ak = std::abs(k);
+  // §6.1 for k > 0; omega(-k) = -conj(omega(k)).
+  const cplx w = bed.Q_tau * ak * ak * (a + I * b) / (1.0 + I * ak * bed.L_sat);
+  return k >= 0.0 ? w : -std::conj(w);
+}
+
+cplx omega_discrete(const LinearBed& bed, double k, double dx, double beta) {
+  const cplx z = std::exp(-I * k * dx);
+  const cplx slope_symbol = I * std::sin(k * dx) / dx; // central difference
+  const cplx S =
+      bed.Q_tau * (bed.A * std::abs(k) + I * bed.A * bed.B * k - slope_symbol * bed.slope_term);
+  // Face flux q_{i+1/2} = (1 - beta) q_{i-1/2} + beta q_s,i; Exner -(1 - z) q / dx.
+  return -I * (1.0 - z) * beta * S / (dx * (1.0 - (1.0 - beta) * z));
+}
+
+double spectral_radius(const LinearBed& bed, std::size_t n, double dx, double beta) {
+  double r = 0.0;
+  const double dk = 2.0 * std::numbers::pi / (static_cast<double>(n) * dx);
+  for (std::size_t m = 1; m <= n / 2; ++m)
+    r = std::max(r, std::abs(omega_discrete(bed, dk * static_cast<double>(m), dx, beta)));
+  return r;
+}
+
+cplx ssprk3_amplification(cplx z) { return 1.0 + z + z * z / 2.0 + z * z * z / 6.0; }
+
+} // namespace dunes

@@ -1,0 +1,71 @@
+#include "dunes/physics/transport.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dunes {
+
+namespace {
+constexpr double gravity = 9.81; // m/s^2
+}
+
+Scales derive_scales(const ModelParams& p) { return derive_scales(p, p.flow.u_star); }
+
+Scales derive_scales(const ModelParams& p, double u_star) {
+  Scales s{};
+  s.density_ratio = p.grains.density / p.flow.density;
+  s.drag_length = s.density_ratio * p.grains.diameter;
+  s.saturation_length = p.transport.saturation_length > 0.0
+                            ? p.transport.saturation_length
+                            : p.transport.saturation_length_drag * s.drag_length;
+  s.tau0 = p.flow.density * u_star * u_star;
+  const double buoyant = (p.grains.density - p.flow.density) * gravity * p.grains.diameter;
+  s.tau_threshold = p.transport.threshold_shields * buoyant;
+  s.shields = s.tau0 / buoyant;
+  s.u_threshold = std::sqrt(s.tau_threshold / p.flow.density);
+  return s;
+}
+
+SaturatedFlux::SaturatedFlux(const ModelParams& p)
+    : law_(p.transport.law), tau_t_(derive_scales(p).tau_threshold),
+      inv_mu_(p.transport.slope_correction ? 1.0 / p.transport.slope_mu : 0.0) {
+  const double rho_f = p.flow.density;
+  const double s = p.grains.density / rho_f;
+  const double d = p.grains.diameter;
+  const double phi = p.grains.packing;
+  if (law_ == TransportLaw::mpm) {
+    // §4.2 in threshold-velocity form: q_g = C (u*^2 - u_t^2)^n / ((s-1) g), u*^2 = tau/rho_f;
+    // with n = 3/2 this is Meyer-Peter-Mueller's Phi = C (theta - theta_t)^(3/2).
+    exponent_ = p.transport.mpm_exponent;
+    prefactor_ = p.transport.mpm_coefficient / ((s - 1.0) * gravity * phi) *
+                 std::pow(rho_f, -exponent_);
+  } else {
+    // §4.2 aeolian law linear in the excess stress (Duran et al. 2011 form):
+    //   q_g = Omega sqrt(theta_t) (theta - theta_t) Q,  Q = d sqrt((s-1) g d).
+    exponent_ = 1.0;
+    const double buoyant = (p.grains.density - rho_f) * gravity * d;
+    const double Q = d * std::sqrt((s - 1.0) * gravity * d);
+    prefactor_ = p.transport.aeolian_coefficient * std::sqrt(p.transport.threshold_shields) * Q /
+                 (buoyant * phi);
+  }
+}
+
+double SaturatedFlux::of_excess(double excess) const {
+  if (excess <= 0.0)
+    return 0.0;
+  return exponent_ == 1.0 ? prefactor_ * excess : prefactor_ * std::pow(excess, exponent_);
+}
+
+double SaturatedFlux::operator()(double tau, double slope) const {
+  const double threshold = std::max(0.0, tau_t_ * (1.0 + slope * inv_mu_));
+  return of_excess(tau - threshold);
+}
+
+double SaturatedFlux::derivative(double tau) const {
+  const double excess = tau - tau_t_;
+  if (excess <= 0.0)
+    return 0.0;
+  return exponent_ * prefactor_ * std::pow(excess, exponent_ - 1.0);
+}
+
+} // namespace dunes
