@@ -29,7 +29,9 @@ constexpr std::array fields{
 };
 } // namespace
 
-std::span<const FieldInfo> output_fields() { return fields; }
+std::span<const FieldInfo> output_fields() {
+  return fields;
+}
 
 const FieldInfo& field_info(std::string_view name) {
   for (const auto& f : fields)

@@ -11,7 +11,9 @@ Grid1D::Grid1D(std::size_t n, double length_m, Boundary b)
     throw std::invalid_argument("Grid1D needs at least 4 cells and a positive length");
 }
 
-void mirror_cells(std::span<double> cells) { std::reverse(cells.begin(), cells.end()); }
+void mirror_cells(std::span<double> cells) {
+  std::reverse(cells.begin(), cells.end());
+}
 
 void mirror_face_fluxes(std::span<double> faces) {
   std::reverse(faces.begin(), faces.end());

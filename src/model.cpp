@@ -12,7 +12,9 @@
 namespace dunes {
 
 namespace {
-double tan_deg(double deg) { return std::tan(deg * std::numbers::pi / 180.0); }
+double tan_deg(double deg) {
+  return std::tan(deg * std::numbers::pi / 180.0);
+}
 
 // dh/dx at cell i: central differences, one-sided at the ends of an open domain.
 double bed_slope(std::span<const double> h, std::size_t i, double dx, bool periodic) {
@@ -51,13 +53,13 @@ ProfileModel::ProfileModel(const ModelParams& params, std::vector<double> floor)
 void ProfileModel::set_flow(const Flow& flow) {
   flow_ = flow;
   scales_ = derive_scales(params_, flow.u_star);
-  const double slope_term = params_.transport.slope_correction && scales_.tau0 > 0.0
-                                ? scales_.tau_threshold / (scales_.tau0 * params_.transport.slope_mu)
-                                : 0.0;
+  const double slope_term =
+      params_.transport.slope_correction && scales_.tau0 > 0.0
+          ? scales_.tau_threshold / (scales_.tau0 * params_.transport.slope_mu)
+          : 0.0;
   const LinearBed unit{params_.shear.A, params_.shear.B, 1.0, scales_.saturation_length,
                        slope_term};
-  radius_per_Qtau_ =
-      spectral_radius(unit, grid_.nx, grid_.dx, relaxation_weight(saturation_));
+  radius_per_Qtau_ = spectral_radius(unit, grid_.nx, grid_.dx, relaxation_weight(saturation_));
 }
 
 void ProfileModel::face_fluxes(std::span<const double> h, double dt, std::span<double> q) {
@@ -142,7 +144,14 @@ void ProfileModel::tendency(std::span<const double> q, std::span<double> dhdt) c
 AvalancheReport ProfileModel::relax(std::span<double> h) const {
   if (!params_.avalanche.enabled)
     return {};
-  return relax_avalanches(h, floor_, grid_.dx, grid_.periodic(), avalanche_);
+  if (flow_.direction >= 0)
+    return relax_avalanches(h, floor_, grid_.dx, grid_.periodic(), avalanche_);
+  // In the flow's frame, so that a reversed run stays the exact mirror of a forward one.
+  mirror_cells(h);
+  const AvalancheReport r =
+      relax_avalanches(h, floor_mirrored_, grid_.dx, grid_.periodic(), avalanche_);
+  mirror_cells(h);
+  return r;
 }
 
 double ProfileModel::stable_step(double fraction) const {

@@ -7,8 +7,8 @@
 namespace dunes {
 
 Simulation::Simulation(ProfileModel& model, State initial, SimulationSettings settings)
-    : model_(model), state_(std::move(initial)), settings_(settings),
-      stepper_(model.grid().nx), start_(std::chrono::steady_clock::now()) {}
+    : model_(model), state_(std::move(initial)), settings_(settings), stepper_(model.grid().nx),
+      start_(std::chrono::steady_clock::now()) {}
 
 void Simulation::every(double interval, Callback f) {
   on_time_.push_back({interval, state_.time, std::move(f)});
@@ -28,8 +28,8 @@ void Simulation::check_finite() const {
     if (!std::isfinite(h[i])) {
       std::ostringstream msg;
       msg << "the bed elevation became " << h[i] << " at x = " << model_.grid().x_centre(i)
-          << " m (cell " << i << ") at t = " << state_.time << " s after step "
-          << state_.steps << " (dt = " << last_.dt << " s)";
+          << " m (cell " << i << ") at t = " << state_.time << " s after step " << state_.steps
+          << " (dt = " << last_.dt << " s)";
       throw NumericalError(msg.str());
     }
   }
@@ -52,9 +52,9 @@ void Simulation::run() {
   fire_due();
   while (state_.time + slack < end && !stop_requested_) {
     if (state_.steps >= settings_.max_steps)
-      throw NumericalError("the run reached time.max_steps = " +
-                           std::to_string(settings_.max_steps) + " at t = " +
-                           std::to_string(state_.time) + " s");
+      throw NumericalError(
+          "the run reached time.max_steps = " + std::to_string(settings_.max_steps) +
+          " at t = " + std::to_string(state_.time) + " s");
     double target = end;
     for (const auto& s : on_time_)
       target = std::min(target, s.next);

@@ -21,36 +21,36 @@ struct GridParams {
 };
 
 struct GrainParams {
-  double diameter = 1.15e-3;  // d (m)
-  double density = 2500.0;    // rho_p (kg/m^3)
-  double packing = 0.60;      // phi, bulk volume fraction (-)
+  double diameter = 1.15e-3; // d (m)
+  double density = 2500.0;   // rho_p (kg/m^3)
+  double packing = 0.60;     // phi, bulk volume fraction (-)
 };
 
 struct FlowParams {
   Fluid fluid = Fluid::water;
-  double density = 1000.0;    // rho_f (kg/m^3)
-  double viscosity = 1.0e-6;  // nu (m^2/s)
-  double u_star = 0.103;      // undisturbed shear velocity (m/s)
-  int direction = 1;          // s_f: +1, -1, or 0 (stopped)
+  double density = 1000.0;       // rho_f (kg/m^3)
+  double viscosity = 1.0e-6;     // nu (m^2/s)
+  double u_star = 0.103;         // undisturbed shear velocity (m/s)
+  int direction = 1;             // s_f: +1, -1, or 0 (stopped)
   double u_threshold_tc = 0.007; // u_th entering t_c only (physics.md §8.1), m/s
   double influx_fraction = 0.0;  // open domains: upwind influx over the saturated flat-bed flux
 };
 
 struct ShearParams {
-  double A = 6.0;   // Kroy's symmetric coefficient (physics.md §2.1)
-  double B = 0.4;   // Kroy's asymmetric coefficient (physics.md §2.1)
+  double A = 6.0; // Kroy's symmetric coefficient (physics.md §2.1)
+  double B = 0.4; // Kroy's asymmetric coefficient (physics.md §2.1)
   bool bubble = true;
-  double separation_angle_deg = 30.0; // lee slope that starts a bubble (physics.md §3)
+  double separation_angle_deg = 20.0; // lee slope that starts a bubble (physics.md §3)
   double reattachment_slope = 0.25;   // c, steepest slope of the separating streamline (§3)
 };
 
 struct TransportParams {
   TransportLaw law = TransportLaw::mpm;
-  double threshold_shields = 0.047;  // theta_t, the transport threshold (not u_th of t_c)
-  double mpm_coefficient = 8.0;      // Meyer-Peter-Mueller prefactor (§4.2)
-  double mpm_exponent = 1.5;         // Meyer-Peter-Mueller exponent (§4.2)
-  double aeolian_coefficient = 8.0;  // Omega of q_s/Q = Omega sqrt(theta_t)(theta - theta_t)
-  double slope_mu = 0.5;             // mu of the slope-threshold correction (§4.3)
+  double threshold_shields = 0.047; // theta_t, the transport threshold (not u_th of t_c)
+  double mpm_coefficient = 8.0;     // Meyer-Peter-Mueller prefactor (§4.2)
+  double mpm_exponent = 1.5;        // Meyer-Peter-Mueller exponent (§4.2)
+  double aeolian_coefficient = 8.0; // Omega of q_s/Q = Omega sqrt(theta_t)(theta - theta_t)
+  double slope_mu = 0.5;            // mu of the slope-threshold correction (§4.3)
   bool slope_correction = true;
   double saturation_length_drag = 4.4; // L_sat / L_drag (§4.1)
   double saturation_length = 0.0;      // L_sat (m); 0 = from saturation_length_drag
@@ -66,10 +66,10 @@ struct AvalancheParams {
 };
 
 struct TimeParams {
-  double duration = 600.0;     // s of simulated time
-  double cfl = 0.8;            // fraction of the linear stability limit of the stepper
+  double duration = 600.0;       // s of simulated time
+  double cfl = 0.8;              // fraction of the linear stability limit of the stepper
   double max_dh_diameters = 0.5; // cap on the largest height change per step, in d
-  double max_dt = 10.0;        // s
+  double max_dt = 10.0;          // s
   long max_steps = 100000000;
 };
 
@@ -89,8 +89,8 @@ struct InitialParams {
 
 struct OutputParams {
   std::string file = "dunes_out.nc";
-  double every = 10.0;          // s of simulated time between records
-  double progress_every = 5.0;  // s of wall time between log lines
+  double every = 10.0;         // s of simulated time between records
+  double progress_every = 5.0; // s of wall time between log lines
 };
 
 struct ModelParams {

@@ -10,20 +10,20 @@
 namespace dunes {
 
 struct RunOptions {
-  std::string output_path;   // empty: the scene's output.file
-  bool overwrite = false;    // replace an existing output file
-  std::string command_line;  // recorded in the output
-  bool progress = true;      // progress lines on stderr
+  std::string output_path;  // empty: the scene's output.file
+  bool overwrite = false;   // replace an existing output file
+  std::string command_line; // recorded in the output
+  bool progress = true;     // progress lines on stderr
 };
 
 struct RunSummary {
-  double end_time = 0.0;     // s
+  double end_time = 0.0; // s
   long steps = 0;
   double wall_seconds = 0.0;
   double initial_volume = 0.0; // m^2 per unit width
   double final_volume = 0.0;
   double sand_in = 0.0, sand_out = 0.0;
-  double mass_error = 0.0;   // |V - V0 - in + out| / V0
+  double mass_error = 0.0; // |V - V0 - in + out| / V0
   std::string output_path;
   std::size_t records = 0;
 };

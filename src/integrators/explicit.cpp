@@ -7,8 +7,7 @@ namespace dunes {
 
 namespace {
 // Net inflow through the boundary faces (a ring has none): q[0] enters, q[n] leaves.
-void account_boundaries(const std::vector<double>& q, bool periodic, double weight_dt,
-                        State& s) {
+void account_boundaries(const std::vector<double>& q, bool periodic, double weight_dt, State& s) {
   if (periodic)
     return;
   const double left = q.front(), right = q.back();
@@ -17,11 +16,10 @@ void account_boundaries(const std::vector<double>& q, bool periodic, double weig
 }
 } // namespace
 
-ExplicitStepper::ExplicitStepper(std::size_t nx)
-    : q_(nx + 1), dhdt_(nx), h1_(nx), h2_(nx) {}
+ExplicitStepper::ExplicitStepper(std::size_t nx) : q_(nx + 1), dhdt_(nx), h1_(nx), h2_(nx) {}
 
-void ExplicitStepper::euler(const ProfileModel& model, const std::vector<double>& h_from,
-                            double dt, std::vector<double>& h_to) {
+void ExplicitStepper::euler(const ProfileModel& model, const std::vector<double>& h_from, double dt,
+                            std::vector<double>& h_to) {
   model.tendency(q_, dhdt_);
   for (std::size_t i = 0; i < h_to.size(); ++i)
     h_to[i] = h_from[i] + dt * dhdt_[i];

@@ -61,8 +61,12 @@ void File::put_attribute(int var, const std::string& name, double value) {
         "writing attribute " + name);
 }
 
-void File::end_definitions() { check(nc_enddef(id_), "ending definitions"); }
-void File::sync() { check(nc_sync(id_), "flushing"); }
+void File::end_definitions() {
+  check(nc_enddef(id_), "ending definitions");
+}
+void File::sync() {
+  check(nc_sync(id_), "flushing");
+}
 
 void File::write(int var, std::span<const std::size_t> start, std::span<const std::size_t> count,
                  const double* data) {

@@ -62,8 +62,9 @@ OutputWriter::OutputWriter(const std::string& path, const Grid1D& grid,
   file_.put_attribute(time_var_, "units", "seconds since 2000-01-01 00:00:00");
   file_.put_attribute(time_var_, "calendar", "proleptic_gregorian");
   file_.put_attribute(time_var_, "axis", "T");
-  file_.put_attribute(time_var_, "long_name", "simulated time since the start of the run "
-                                              "(the reference date is a stand-in for t = 0)");
+  file_.put_attribute(time_var_, "long_name",
+                      "simulated time since the start of the run "
+                      "(the reference date is a stand-in for t = 0)");
   const int floor_var = file_.define_variable("h_floor", NC_DOUBLE, {x_dim});
   file_.put_attribute(floor_var, "units", "m");
   file_.put_attribute(floor_var, "long_name", "non-erodible floor elevation");

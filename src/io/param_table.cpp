@@ -12,39 +12,71 @@ namespace dunes {
 namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
-Range positive(double max = inf) { return {0.0, max, true, false}; }
-Range non_negative(double max = inf) { return {0.0, max, false, false}; }
-Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+Range positive(double max = inf) {
+  return {0.0, max, true, false};
+}
+Range non_negative(double max = inf) {
+  return {0.0, max, false, false};
+}
+Range closed(double lo, double hi) {
+  return {lo, hi, false, false};
+}
 
 using Scene = SceneParams;
 
 template <class Access>
-ParamSpec real(std::string_view section, std::string_view key, std::string_view units,
-               double water, double air, Range range, std::string_view meaning,
-               std::string_view ref, Access access) {
-  return {section, key, Kind::real, units, water, air, range, "", meaning, ref,
+ParamSpec real(std::string_view section, std::string_view key, std::string_view units, double water,
+               double air, Range range, std::string_view meaning, std::string_view ref,
+               Access access) {
+  return {section,
+          key,
+          Kind::real,
+          units,
+          water,
+          air,
+          range,
+          "",
+          meaning,
+          ref,
           [access](Scene& p, const Value& v) { access(p) = std::get<double>(v); },
           [access](const Scene& p) { return Value(access(const_cast<Scene&>(p))); }};
 }
 
 template <class Access>
 ParamSpec integer(std::string_view section, std::string_view key, std::string_view units,
-                  long water, long air, Range range, std::string_view meaning,
-                  std::string_view ref, Access access) {
-  return {section, key, Kind::integer, units, water, air, range, "", meaning, ref,
-          [access](Scene& p, const Value& v) {
-            using T = std::remove_reference_t<decltype(access(p))>;
-            access(p) = static_cast<T>(std::get<long>(v));
-          },
-          [access](const Scene& p) {
-            return Value(static_cast<long>(access(const_cast<Scene&>(p))));
-          }};
+                  long water, long air, Range range, std::string_view meaning, std::string_view ref,
+                  Access access) {
+  return {
+      section,
+      key,
+      Kind::integer,
+      units,
+      water,
+      air,
+      range,
+      "",
+      meaning,
+      ref,
+      [access](Scene& p, const Value& v) {
+        using T = std::remove_reference_t<decltype(access(p))>;
+        access(p) = static_cast<T>(std::get<long>(v));
+      },
+      [access](const Scene& p) { return Value(static_cast<long>(access(const_cast<Scene&>(p)))); }};
 }
 
 template <class Access>
 ParamSpec boolean(std::string_view section, std::string_view key, bool water, bool air,
                   std::string_view meaning, std::string_view ref, Access access) {
-  return {section, key, Kind::boolean, "", water, air, {}, "", meaning, ref,
+  return {section,
+          key,
+          Kind::boolean,
+          "",
+          water,
+          air,
+          {},
+          "",
+          meaning,
+          ref,
           [access](Scene& p, const Value& v) { access(p) = std::get<bool>(v); },
           [access](const Scene& p) { return Value(access(const_cast<Scene&>(p))); }};
 }
@@ -52,8 +84,17 @@ ParamSpec boolean(std::string_view section, std::string_view key, bool water, bo
 template <class Access>
 ParamSpec text(std::string_view section, std::string_view key, std::string_view water,
                std::string_view meaning, Access access) {
-  return {section, key, Kind::text, "", std::string(water), std::string(water), {}, "",
-          meaning, "", [access](Scene& p, const Value& v) { access(p) = std::get<std::string>(v); },
+  return {section,
+          key,
+          Kind::text,
+          "",
+          std::string(water),
+          std::string(water),
+          {},
+          "",
+          meaning,
+          "",
+          [access](Scene& p, const Value& v) { access(p) = std::get<std::string>(v); },
           [access](const Scene& p) { return Value(access(const_cast<Scene&>(p))); }};
 }
 
@@ -73,8 +114,16 @@ template <class Access>
 ParamSpec choice(std::string_view section, std::string_view key, std::string_view choices,
                  std::string_view water, std::string_view air, std::string_view meaning,
                  std::string_view ref, Access access) {
-  return {section, key, Kind::choice, "", std::string(water), std::string(air), {}, choices,
-          meaning, ref,
+  return {section,
+          key,
+          Kind::choice,
+          "",
+          std::string(water),
+          std::string(air),
+          {},
+          choices,
+          meaning,
+          ref,
           [access, choices](Scene& p, const Value& v) {
             const auto names = split_choices(choices);
             const auto it = std::find(names.begin(), names.end(), std::get<std::string>(v));
@@ -83,8 +132,8 @@ ParamSpec choice(std::string_view section, std::string_view key, std::string_vie
           },
           [access, choices](const Scene& p) {
             const auto names = split_choices(choices);
-            return Value(std::string(
-                names.at(static_cast<std::size_t>(access(const_cast<Scene&>(p))))));
+            return Value(
+                std::string(names.at(static_cast<std::size_t>(access(const_cast<Scene&>(p))))));
           }};
 }
 
@@ -139,8 +188,9 @@ std::vector<ParamSpec> build_table() {
          [](Scene& p) -> double& { return p.model.shear.B; }),
     boolean("shear", "bubble", true, true, "separation bubble in the lee of slip faces", "§3",
             [](Scene& p) -> bool& { return p.model.shear.bubble; }),
-    real("shear", "separation_angle_deg", "degree", 30.0, 30.0, {0.0, 90.0, true, true},
-         "lee slope angle above which the flow separates at a brink", "§3",
+    real("shear", "separation_angle_deg", "degree", 20.0, 30.0, {0.0, 90.0, true, true},
+         "lee slope angle above which the flow separates at a brink (below the static angle)",
+         "§3",
          [](Scene& p) -> double& { return p.model.shear.separation_angle_deg; }),
     real("shear", "reattachment_slope", "1", 0.25, 0.25, positive(2.0),
          "c, steepest slope of the separating streamline", "§3",
@@ -303,7 +353,9 @@ std::string Range::describe() const {
   return std::string(min_open ? "(" : "[") + num(min) + ", " + num(max) + (max_open ? ")" : "]");
 }
 
-std::string ParamSpec::name() const { return std::string(section) + "." + std::string(key); }
+std::string ParamSpec::name() const {
+  return std::string(section) + "." + std::string(key);
+}
 
 std::string ParamSpec::allowed() const {
   switch (kind) {

@@ -22,15 +22,14 @@ ReadProfile read_profile(const std::string& path, long time_index, const Grid1D&
       throw fail("h must be h(x) or h(time, x)");
     const std::size_t nx = shape.back();
     if (nx != grid.nx)
-      throw fail("h has " + std::to_string(nx) + " cells but grid.nx = " +
-                 std::to_string(grid.nx));
+      throw fail("h has " + std::to_string(nx) + " cells but grid.nx = " + std::to_string(grid.nx));
     std::vector<double> x(nx);
     const std::array<std::size_t, 1> s0{0}, cx{nx};
     file.read(file.variable("x"), s0, cx, x.data());
     const double dx = nx > 1 ? (x.back() - x.front()) / static_cast<double>(nx - 1) : 0.0;
     if (std::abs(dx - grid.dx) > 1e-9 * grid.dx)
-      throw fail("its cell size " + std::to_string(dx) + " m differs from grid.length/grid.nx = " +
-                 std::to_string(grid.dx) + " m");
+      throw fail("its cell size " + std::to_string(dx) +
+                 " m differs from grid.length/grid.nx = " + std::to_string(grid.dx) + " m");
     ReadProfile out;
     out.h.resize(nx);
     if (shape.size() == 1) {

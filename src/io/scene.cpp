@@ -110,8 +110,7 @@ Value convert(const ParamSpec& spec, const toml::node& node, const Where& w) {
 const ParamSpec& lookup(const std::string& section, const std::string& key, const Where& w) {
   if (!is_section(section)) {
     const auto hint = suggest_section(section);
-    fail(w, "unknown section [" + section + "]" +
-                (hint ? "; did you mean [" + *hint + "]?" : ""));
+    fail(w, "unknown section [" + section + "]" + (hint ? "; did you mean [" + *hint + "]?" : ""));
   }
   const ParamSpec* spec = find_parameter(section, key);
   if (!spec) {
@@ -148,6 +147,12 @@ struct Checker {
     if (m.avalanche.dynamic_angle_deg > m.avalanche.static_angle_deg)
       contradiction("avalanche.dynamic_angle_deg",
                     "the dynamic angle must not exceed avalanche.static_angle_deg");
+    if (m.shear.bubble && m.avalanche.enabled &&
+        m.shear.separation_angle_deg >= m.avalanche.static_angle_deg)
+      contradiction("shear.separation_angle_deg",
+                    "avalanches keep every slope below avalanche.static_angle_deg = " +
+                        format_value(m.avalanche.static_angle_deg) +
+                        ", so a bubble would never form; choose a smaller separation angle");
     if (m.grid.boundary == Boundary::periodic && m.flow.influx_fraction > 0.0)
       contradiction("flow.influx_fraction",
                     "an influx needs grid.boundary = \"open\" (a ring has no inlet)");

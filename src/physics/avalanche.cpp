@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace dunes {
 
@@ -46,21 +47,41 @@ AvalancheReport relax_avalanches(std::span<double> h, std::span<const double> fl
   if (report.max_slope <= s.tan_static)
     return report;
   const double limit = s.tan_dynamic * dx;
-  // Stop when every slope is within a relative 1e-6 of the dynamic angle.
-  const double tolerance = 1e-6 * limit;
-  const std::size_t pairs = periodic ? n : n - 1;
-  for (report.sweeps = 1; report.sweeps <= s.max_sweeps; ++report.sweeps) {
-    double largest = 0.0;
+  // Stop when every slope is within a relative 1e-9 of the dynamic angle.
+  const double tolerance = 1e-9 * limit;
+  const std::size_t pairs = periodic ? n : n - 1; // pair k joins cells k and k+1 (mod n)
+
+  // Only pairs next to an exchange of the previous sweep can still be too steep, so each sweep
+  // visits those (sorted, so sweeps alternate direction over the same order).
+  std::vector<std::size_t> active, next;
+  std::vector<unsigned char> queued(pairs, 0);
+  for (std::size_t k = 0; k < pairs; ++k)
+    if (std::abs(h[(k + 1) % n] - h[k]) > limit)
+      active.push_back(k);
+  for (report.sweeps = 1; report.sweeps <= s.max_sweeps && !active.empty(); ++report.sweeps) {
     const bool forward = report.sweeps % 2 == 1; // alternate so sand runs down either side
-    for (std::size_t k = 0; k < pairs; ++k) {
-      const std::size_t i = forward ? k : pairs - 1 - k;
-      const std::size_t j = (i + 1) % n;
-      const double m = exchange(h[i], h[j], floor[i], floor[j], limit);
+    next.clear();
+    for (std::size_t idx = 0; idx < active.size(); ++idx) {
+      const std::size_t k = forward ? active[idx] : active[active.size() - 1 - idx];
+      const std::size_t j = (k + 1) % n;
+      const double m = exchange(h[k], h[j], floor[k], floor[j], limit);
       report.moved += m;
-      largest = std::max(largest, m);
+      if (m <= tolerance)
+        continue;
+      for (std::size_t d = 0; d < 3; ++d) { // pairs k-1, k, k+1
+        if (!periodic && ((k == 0 && d == 0) || (k + d - 1 >= pairs)))
+          continue;
+        const std::size_t p = (k + pairs + d - 1) % pairs;
+        if (!queued[p]) {
+          queued[p] = 1;
+          next.push_back(p);
+        }
+      }
     }
-    if (largest <= tolerance)
-      break;
+    for (std::size_t p : next)
+      queued[p] = 0;
+    std::sort(next.begin(), next.end());
+    active.swap(next);
   }
   report.max_slope = steepest(h, dx, periodic);
   return report;

@@ -76,9 +76,9 @@ std::size_t separation_envelope(std::span<const double> h, double dx, bool perio
     const double base = bubble_base(h, dx, ring, i, s.reattachment_slope);
     const double h0 = h[i] - base;
     // Brink slope from the face upstream, bounded so the cubic stays a bubble (§10.7).
-    const double s0 = up == n ? 0.0
-                              : std::clamp((h[i] - h[up]) / dx, -s.reattachment_slope,
-                                           s.reattachment_slope);
+    const double s0 =
+        up == n ? 0.0
+                : std::clamp((h[i] - h[up]) / dx, -s.reattachment_slope, s.reattachment_slope);
     const BubbleCubic cubic = bubble_cubic(h0, s0, s.reattachment_slope);
     ++count;
     for (std::size_t off = 1;; ++off) {

@@ -14,8 +14,8 @@ namespace {
 
 // One upwind sweep from q[0]; returns d q[n] / d q[0] (the sweep is affine in q[0] as long as
 // no cell switches between its erosion and deposition branches).
-double sweep(std::span<const double> q_sat, std::span<const double> cover, double beta,
-             double ramp, std::span<double> q) {
+double sweep(std::span<const double> q_sat, std::span<const double> cover, double beta, double ramp,
+             std::span<double> q) {
   double slope = 1.0;
   const std::size_t n = q_sat.size();
   for (std::size_t i = 0; i < n; ++i) {

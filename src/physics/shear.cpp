@@ -20,18 +20,19 @@ std::size_t padded_size(std::size_t nx, bool periodic) {
 }
 } // namespace
 
-ShearKernel1D::ShearKernel1D(std::size_t nx, double dx, bool periodic, double A, double B)
+ShearKernel1D::ShearKernel1D(std::size_t nx, double dx, bool periodic, double A, double B,
+                             bool measure_plans)
     : nx_(nx), n_fft_(padded_size(nx, periodic)), periodic_(periodic) {
   const std::size_t n_modes = n_fft_ / 2 + 1;
   real_ = static_cast<double*>(fftw_malloc(sizeof(double) * n_fft_));
-  spectrum_ =
-      reinterpret_cast<std::complex<double>*>(fftw_malloc(sizeof(fftw_complex) * n_modes));
+  spectrum_ = reinterpret_cast<std::complex<double>*>(fftw_malloc(sizeof(fftw_complex) * n_modes));
   if (!real_ || !spectrum_)
     throw std::bad_alloc();
   const int n = static_cast<int>(n_fft_);
   auto* spec = reinterpret_cast<fftw_complex*>(spectrum_);
-  forward_ = fftw_plan_dft_r2c_1d(n, real_, spec, FFTW_MEASURE);
-  backward_ = fftw_plan_dft_c2r_1d(n, spec, real_, FFTW_MEASURE);
+  const unsigned flags = measure_plans ? FFTW_MEASURE : FFTW_ESTIMATE;
+  forward_ = fftw_plan_dft_r2c_1d(n, real_, spec, flags);
+  backward_ = fftw_plan_dft_c2r_1d(n, spec, real_, flags);
   if (!forward_ || !backward_)
     throw std::runtime_error("FFTW could not plan the shear transform");
 

@@ -37,6 +37,8 @@ double spectral_radius(const LinearBed& bed, std::size_t n, double dx, double be
   return r;
 }
 
-cplx ssprk3_amplification(cplx z) { return 1.0 + z + z * z / 2.0 + z * z * z / 6.0; }
+cplx ssprk3_amplification(cplx z) {
+  return 1.0 + z + z * z / 2.0 + z * z * z / 6.0;
+}
 
 } // namespace dunes

@@ -9,7 +9,9 @@ namespace {
 constexpr double gravity = 9.81; // m/s^2
 }
 
-Scales derive_scales(const ModelParams& p) { return derive_scales(p, p.flow.u_star); }
+Scales derive_scales(const ModelParams& p) {
+  return derive_scales(p, p.flow.u_star);
+}
 
 Scales derive_scales(const ModelParams& p, double u_star) {
   Scales s{};
@@ -37,8 +39,8 @@ SaturatedFlux::SaturatedFlux(const ModelParams& p)
     // §4.2 in threshold-velocity form: q_g = C (u*^2 - u_t^2)^n / ((s-1) g), u*^2 = tau/rho_f;
     // with n = 3/2 this is Meyer-Peter-Mueller's Phi = C (theta - theta_t)^(3/2).
     exponent_ = p.transport.mpm_exponent;
-    prefactor_ = p.transport.mpm_coefficient / ((s - 1.0) * gravity * phi) *
-                 std::pow(rho_f, -exponent_);
+    prefactor_ =
+        p.transport.mpm_coefficient / ((s - 1.0) * gravity * phi) * std::pow(rho_f, -exponent_);
   } else {
     // §4.2 aeolian law linear in the excess stress (Duran et al. 2011 form):
     //   q_g = Omega sqrt(theta_t) (theta - theta_t) Q,  Q = d sqrt((s-1) g d).
@@ -53,6 +55,8 @@ SaturatedFlux::SaturatedFlux(const ModelParams& p)
 double SaturatedFlux::of_excess(double excess) const {
   if (excess <= 0.0)
     return 0.0;
+  if (exponent_ == 1.5) // Meyer-Peter-Mueller: avoid pow on the hot path
+    return prefactor_ * excess * std::sqrt(excess);
   return exponent_ == 1.0 ? prefactor_ * excess : prefactor_ * std::pow(excess, exponent_);
 }
 
@@ -65,6 +69,8 @@ double SaturatedFlux::derivative(double tau) const {
   const double excess = tau - tau_t_;
   if (excess <= 0.0)
     return 0.0;
+  if (exponent_ == 1.5)
+    return 1.5 * prefactor_ * std::sqrt(excess);
   return exponent_ * prefactor_ * std::pow(excess, exponent_ - 1.0);
 }
 

@@ -12,18 +12,18 @@ namespace dunes {
 
 // The evolving state. Everything a restart needs to continue exactly.
 struct State {
-  double time = 0.0;            // s
-  std::vector<double> h;        // bed elevation (m), cells
-  double sand_in = 0.0;         // bulk volume per unit width that entered (m^2)
-  double sand_out = 0.0;        // bulk volume per unit width that left (m^2)
+  double time = 0.0;     // s
+  std::vector<double> h; // bed elevation (m), cells
+  double sand_in = 0.0;  // bulk volume per unit width that entered (m^2)
+  double sand_out = 0.0; // bulk volume per unit width that left (m^2)
   long steps = 0;
   long flux_evaluations = 0;
 };
 
 struct StepControl {
-  double cfl = 0.8;              // fraction of the linear stability limit (physics/stability.hpp)
-  double max_dh = 0.5e-3;        // largest height change allowed in one step (m)
-  double max_dt = 10.0;          // s
+  double cfl = 0.8;       // fraction of the linear stability limit (physics/stability.hpp)
+  double max_dh = 0.5e-3; // largest height change allowed in one step (m)
+  double max_dt = 10.0;   // s
 };
 
 struct StepReport {

@@ -40,7 +40,7 @@ public:
              const int* data);
 
   // Reading.
-  int variable(const std::string& name) const;   // throws if absent
+  int variable(const std::string& name) const; // throws if absent
   bool has_variable(const std::string& name) const;
   std::size_t dimension_length(const std::string& name) const;
   std::vector<std::size_t> variable_shape(int var) const;

@@ -32,14 +32,14 @@ struct ParamSpec {
   std::string_view units;
   Value water_default;
   Value air_default;
-  Range range;                 // integer and real
-  std::string_view choices;    // choice: "a|b|c"
+  Range range;              // integer and real
+  std::string_view choices; // choice: "a|b|c"
   std::string_view meaning;
-  std::string_view reference;  // physics.md section
+  std::string_view reference; // physics.md section
   std::function<void(SceneParams&, const Value&)> set;
   std::function<Value(const SceneParams&)> get;
 
-  std::string name() const; // "section.key"
+  std::string name() const;    // "section.key"
   std::string allowed() const; // human description of the allowed values
 };
 

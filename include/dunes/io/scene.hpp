@@ -17,9 +17,9 @@ public:
 
 struct Scene {
   SceneParams params;
-  std::string source;                 // file name, or "<string>"
-  std::string text;                   // the scene as written
-  std::vector<std::string> overrides; // --set arguments, as given
+  std::string source;                     // file name, or "<string>"
+  std::string text;                       // the scene as written
+  std::vector<std::string> overrides;     // --set arguments, as given
   std::vector<std::string> explicit_keys; // "section.key" set by the file or an override
 
   // "section.key = value" for every parameter, effective values, in table order.

@@ -15,8 +15,8 @@ struct AvalancheSettings {
 };
 
 struct AvalancheReport {
-  int sweeps = 0;        // Gauss-Seidel sweeps done (0: nothing exceeded the static angle)
-  double moved = 0.0;    // sum of exchanged heights (m)
+  int sweeps = 0;         // Gauss-Seidel sweeps done (0: nothing exceeded the static angle)
+  double moved = 0.0;     // sum of exchanged heights (m)
   double max_slope = 0.0; // steepest remaining slope
 };
 

@@ -10,9 +10,9 @@
 namespace dunes {
 
 struct SaturationSettings {
-  double cells_per_length;  // epsilon = dx / L_sat
+  double cells_per_length; // epsilon = dx / L_sat
   SaturationScheme scheme;
-  double erosion_ramp;      // sand cover (m) below which erosion fades linearly to zero
+  double erosion_ramp; // sand cover (m) below which erosion fades linearly to zero
 };
 
 // Fraction of the cell's relaxation q_out - q_in = beta (q_s - q_in) that one cell applies:

@@ -13,7 +13,9 @@ namespace dunes {
 class ShearKernel1D {
 public:
   // nx cells of size dx (m); `periodic` false pads to at least 2 nx (a power of two).
-  ShearKernel1D(std::size_t nx, double dx, bool periodic, double A, double B);
+  // `measure_plans` lets FFTW time candidate algorithms (slower to plan, faster to run).
+  ShearKernel1D(std::size_t nx, double dx, bool periodic, double A, double B,
+                bool measure_plans = true);
   ~ShearKernel1D();
   ShearKernel1D(const ShearKernel1D&) = delete;
   ShearKernel1D& operator=(const ShearKernel1D&) = delete;

@@ -7,10 +7,10 @@
 namespace dunes {
 
 struct LinearBed {
-  double A, B;          // shear coefficients (§2.1)
-  double Q_tau;         // tau0 dq_s/dtau at tau0, bulk flux (m^2/s)
-  double L_sat;         // m
-  double slope_term;    // (tau_t/tau0)/mu = 1/(mu r^2); 0 without slope correction
+  double A, B;       // shear coefficients (§2.1)
+  double Q_tau;      // tau0 dq_s/dtau at tau0, bulk flux (m^2/s)
+  double L_sat;      // m
+  double slope_term; // (tau_t/tau0)/mu = 1/(mu r^2); 0 without slope correction
 };
 
 // omega(k) of §6.1 for h ~ exp(i(kx - omega t)), flow in +x: growth rate Im, phase speed Re/k.

@@ -26,7 +26,8 @@ public:
   // flow (positive uphill). The threshold rises uphill, tau_t (1 + slope/mu) (§4.3), never below 0.
   double operator()(double tau, double slope) const;
 
-  // d q_s / d tau at zero slope (m^2/s/Pa): sets the linear response Q_tau = tau0 q_s'(tau0) (§6.1).
+  // d q_s / d tau at zero slope (m^2/s/Pa): sets the linear response Q_tau = tau0 q_s'(tau0)
+  // (§6.1).
   double derivative(double tau) const;
 
   double threshold_stress() const { return tau_t_; }
@@ -35,9 +36,9 @@ private:
   // q_s as a function of the excess stress over the (slope-corrected) threshold.
   double of_excess(double excess) const;
   TransportLaw law_;
-  double tau_t_;       // Pa
-  double inv_mu_;      // 1/mu, 0 without slope correction
-  double prefactor_;   // law-dependent, see transport.cpp
+  double tau_t_;     // Pa
+  double inv_mu_;    // 1/mu, 0 without slope correction
+  double prefactor_; // law-dependent, see transport.cpp
   double exponent_;
 };
 
