@@ -1,6 +1,7 @@
 #include "dunes/io/param_table.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -247,7 +248,7 @@ std::vector<ParamSpec> build_table() {
     real("time", "cfl", "1", 0.8, 0.8, {0.0, 1.0, true, false},
          "time step as a fraction of the linear stability limit of SSP-RK3", "§10.4",
          [](Scene& p) -> double& { return p.time.cfl; }),
-    real("time", "max_dh_diameters", "1", 0.5, 0.5, positive(1e6),
+    real("time", "max_dh_diameters", "1", 0.5, 40.0, positive(1e6),
          "largest bed change in one step, in grain diameters", "§10.4",
          [](Scene& p) -> double& { return p.time.max_dh_diameters; }),
     real("time", "max_dt", "s", 10.0, 3600.0, positive(1e9), "longest time step", "§10.4",
@@ -300,32 +301,47 @@ std::vector<ParamSpec> build_table() {
   // clang-format on
 }
 
+// Edit distance counting a swap of neighbours as one edit (optimal string alignment).
 std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
+  const std::size_t w = b.size() + 1;
+  std::vector<std::size_t> d((a.size() + 1) * w);
+  for (std::size_t i = 0; i <= a.size(); ++i)
+    d[i * w] = i;
   for (std::size_t j = 0; j <= b.size(); ++j)
-    row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
+    d[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
       const bool same = std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
-      diagonal = up;
+      std::size_t v = std::min({d[(i - 1) * w + j] + 1, d[i * w + j - 1] + 1,
+                                d[(i - 1) * w + j - 1] + (same ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        v = std::min(v, d[(i - 2) * w + j - 2] + 1);
+      d[i * w + j] = v;
     }
-  }
-  return row[b.size()];
+  return d[a.size() * w + b.size()];
+}
+
+// Letters two words share (as multisets): breaks ties between equally distant names.
+std::size_t shared_letters(std::string_view a, std::string_view b) {
+  std::array<int, 256> count{};
+  for (unsigned char c : a)
+    ++count[c];
+  std::size_t shared = 0;
+  for (unsigned char c : b)
+    if (count[c]-- > 0)
+      ++shared;
+  return shared;
 }
 
 template <class Names>
 std::optional<std::string> closest(std::string_view word, const Names& names) {
   std::optional<std::string> best;
-  std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
+  std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1, best_shared = 0;
   for (std::string_view name : names) {
-    const std::size_t d = edit_distance(word, name);
-    const bool contains = name.find(word) != std::string_view::npos && word.size() >= 3;
-    if (d < best_distance || (contains && !best)) {
+    const std::size_t d = edit_distance(word, name), shared = shared_letters(word, name);
+    if (d < best_distance || (d == best_distance && best && shared > best_shared)) {
       best_distance = d;
+      best_shared = shared;
       best = std::string(name);
     }
   }
@@ -347,7 +363,7 @@ std::string Range::describe() const {
     if (std::isinf(v))
       return std::string(v > 0 ? "inf" : "-inf");
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
+    std::snprintf(buf, sizeof buf, "%.10g", v);
     return std::string(buf);
   };
   return std::string(min_open ? "(" : "[") + num(min) + ", " + num(max) + (max_open ? ")" : "]");

@@ -1,0 +1,107 @@
+// The dunes command line, run as a user would: exit codes, messages and files.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string output; // stdout and stderr
+};
+
+Result run(const std::string& args) {
+  const std::string command = std::string(DUNES_CLI) + " " + args + " 2>&1";
+  Result r{0, ""};
+  FILE* pipe = popen(command.c_str(), "r");
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe))
+    r.output += buffer;
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+fs::path scratch() {
+  const fs::path dir = fs::temp_directory_path() / "dunes_cli_test";
+  fs::create_directories(dir);
+  return dir;
+}
+
+fs::path write_scene(const std::string& name, const std::string& text) {
+  const fs::path p = scratch() / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+const char* tiny = "[grid]\nnx = 128\nlength = 1.0\n[initial]\nheight = 0.02\nlength = 0.2\n"
+                   "[time]\nduration = 2\n[output]\nevery = 1\n";
+
+} // namespace
+
+TEST(Cli, VersionNamesTheCodeAndLibraries) {
+  const auto r = run("--version");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.output.find("dunes 0."), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("commit"), std::string::npos);
+  EXPECT_NE(r.output.find("netCDF"), std::string::npos);
+}
+
+TEST(Cli, CheckPrintsParametersAndScales) {
+  const auto r = run("check " + write_scene("ok.toml", tiny).string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  for (const char* part : {"[grid]", "nx = 128", "L_drag = ", "L_sat = ", "shields_number",
+                           "q_sat_flat", "stability_step_flat_bed"})
+    EXPECT_NE(r.output.find(part), std::string::npos) << part;
+}
+
+TEST(Cli, BadSceneExitsWithStatusTwoAndAClearMessage) {
+  const auto r = run("check " + write_scene("bad.toml", "[grains]\ndiamter = 1\n").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("bad.toml:2:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("did you mean 'diameter'"), std::string::npos);
+  EXPECT_EQ(run("run /nonexistent.toml").status, 2);
+  EXPECT_EQ(run("").status, 2);
+  EXPECT_EQ(run("run " + write_scene("ok.toml", tiny).string() + " --set grid.nx=-5").status, 2);
+}
+
+TEST(Cli, RunWritesOutputAndNeverOverwritesSilently) {
+  const fs::path scene = write_scene("run.toml", tiny);
+  const fs::path out = scratch() / "run.nc";
+  fs::remove(out);
+  auto r = run("run " + scene.string() + " -q -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("mass balance error"), std::string::npos);
+  const auto size = fs::file_size(out);
+  r = run("run " + scene.string() + " -q -o " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("File exists"), std::string::npos) << r.output;
+  EXPECT_EQ(fs::file_size(out), size);
+  r = run("run " + scene.string() + " -q --overwrite -o " + out.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+}
+
+TEST(Cli, RunStartsFromAnEarlierOutput) {
+  const fs::path first = scratch() / "first.nc";
+  auto r = run("run " + write_scene("first.toml", tiny).string() + " -q --overwrite -o " +
+               first.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path scene = write_scene(
+      "next.toml", "[grid]\nnx = 128\nlength = 1.0\n[initial]\nshape = \"file\"\nfile = \"first.nc\"\n"
+                   "[time]\nduration = 1\n[flow]\ndirection = -1\n");
+  r = run("run " + scene.string() + " -q --overwrite -o " + (scratch() / "next.nc").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  const fs::path wrong = write_scene(
+      "wrong.toml", "[grid]\nnx = 64\nlength = 1.0\n[initial]\nshape = \"file\"\nfile = \"first.nc\"\n");
+  r = run("run " + wrong.string() + " -q --overwrite -o " + (scratch() / "wrong.nc").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("initial.file: h has 128 cells but grid.nx = 64"), std::string::npos)
+      << r.output;
+}

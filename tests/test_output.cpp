@@ -1,0 +1,104 @@
+// The netCDF output and the profile reader that starts a run from it.
+#include <gtest/gtest.h>
+
+#include <netcdf.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "dunes/io/output.hpp"
+#include "dunes/io/profile_reader.hpp"
+#include "dunes/io/scene.hpp"
+
+using namespace dunes;
+
+namespace {
+std::string temp_path(const char* name) {
+  return (std::filesystem::temp_directory_path() / name).string();
+}
+
+void write_records(const std::string& path, const Grid1D& grid, int records, bool overwrite) {
+  const Scene scene = parse_scene("[grid]\nnx = 16\nlength = 1.6\n", "tiny.toml");
+  std::vector<double> floor(grid.nx, 0.0), h(grid.nx), q(grid.nx + 1, 1e-5);
+  OutputWriter out(path, grid, floor, scene, {"dunes run tiny.toml", overwrite});
+  for (int r = 0; r < records; ++r) {
+    for (std::size_t i = 0; i < grid.nx; ++i)
+      h[i] = 0.01 * r + 0.001 * static_cast<double>(i);
+    Snapshot s;
+    s.time = 10.0 * r;
+    s.h = h;
+    s.h_flow = h;
+    s.tau = h;
+    s.q = q;
+    s.flow_direction = 1;
+    s.sand_volume = 0.5;
+    out.write(s);
+  }
+}
+} // namespace
+
+TEST(Output, RecordsAndMetadataCanBeReadBack) {
+  const Grid1D grid(16, 1.6, Boundary::periodic);
+  const auto path = temp_path("dunes_test_output.nc");
+  write_records(path, grid, 3, true);
+  nc::File f(path, nc::Mode::read);
+  EXPECT_EQ(f.dimension_length("time"), 3u);
+  EXPECT_EQ(f.dimension_length("x"), 16u);
+  EXPECT_EQ(f.dimension_length("x_face"), 17u);
+  EXPECT_EQ(f.text_attribute(nc::global, "Conventions"), "CF-1.8");
+  EXPECT_EQ(f.text_attribute(nc::global, "param:grid.nx"), "16");
+  EXPECT_EQ(f.text_attribute(nc::global, "command_line"), "dunes run tiny.toml");
+  EXPECT_NE(f.text_attribute(nc::global, "scene_text").find("nx = 16"), std::string::npos);
+  EXPECT_EQ(f.text_attribute(f.variable("h"), "units"), "m");
+  EXPECT_EQ(f.text_attribute(f.variable("q"), "units"), "m2 s-1");
+  EXPECT_NE(f.text_attribute(f.variable("time"), "units").find("seconds since"),
+            std::string::npos);
+  std::array<std::size_t, 1> start{2}, one{1};
+  double t = 0.0;
+  f.read(f.variable("time"), start, one, &t);
+  EXPECT_DOUBLE_EQ(t, 20.0);
+}
+
+TEST(Output, AnExistingFileIsNotOverwrittenSilently) {
+  const Grid1D grid(16, 1.6, Boundary::periodic);
+  const auto path = temp_path("dunes_test_keep.nc");
+  write_records(path, grid, 2, true);
+  EXPECT_THROW(write_records(path, grid, 1, false), nc::Error);
+  nc::File f(path, nc::Mode::read); // still the two records
+  EXPECT_EQ(f.dimension_length("time"), 2u);
+}
+
+TEST(ProfileReader, ReadsTheLastOrAChosenRecord) {
+  const Grid1D grid(16, 1.6, Boundary::periodic);
+  const auto path = temp_path("dunes_test_profile.nc");
+  write_records(path, grid, 3, true);
+  const ReadProfile last = read_profile(path, -1, grid);
+  EXPECT_DOUBLE_EQ(last.h[0], 0.02);
+  EXPECT_DOUBLE_EQ(last.time, 20.0);
+  const ReadProfile first = read_profile(path, 0, grid);
+  EXPECT_DOUBLE_EQ(first.h[5], 0.005);
+}
+
+TEST(ProfileReader, RefusesAnotherGridOrRecord) {
+  const Grid1D grid(16, 1.6, Boundary::periodic);
+  const auto path = temp_path("dunes_test_profile2.nc");
+  write_records(path, grid, 2, true);
+  try {
+    read_profile(path, -1, Grid1D(32, 1.6, Boundary::periodic));
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("initial.file: h has 16 cells but grid.nx = 32"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    read_profile(path, -1, Grid1D(16, 3.2, Boundary::periodic));
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("cell size"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_profile(path, 5, grid), SceneError);
+  EXPECT_THROW(read_profile(temp_path("no_such_file.nc"), -1, grid), SceneError);
+}

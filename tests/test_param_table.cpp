@@ -1,0 +1,59 @@
+// The parameter table: every key documented, defaults inside their ranges, names unique.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "dunes/io/param_table.hpp"
+
+using namespace dunes;
+
+TEST(ParamTable, EveryEntryIsDocumentedAndUnique) {
+  std::set<std::string> names;
+  for (const auto& p : parameter_table()) {
+    EXPECT_TRUE(names.insert(p.name()).second) << p.name() << " twice";
+    EXPECT_FALSE(p.meaning.empty()) << p.name();
+    if (p.kind == Kind::real) {
+      EXPECT_FALSE(p.units.empty()) << p.name() << " has no units";
+    }
+  }
+  EXPECT_GT(names.size(), 40u);
+}
+
+TEST(ParamTable, DefaultsLieInTheirRanges) {
+  for (const auto& p : parameter_table()) {
+    for (const Value& v : {p.water_default, p.air_default}) {
+      if (p.kind == Kind::real) {
+        EXPECT_TRUE(p.range.contains(std::get<double>(v))) << p.name();
+      } else if (p.kind == Kind::integer) {
+        EXPECT_TRUE(p.range.contains(static_cast<double>(std::get<long>(v)))) << p.name();
+      }
+    }
+  }
+}
+
+TEST(ParamTable, SetAndGetRoundTrip) {
+  SceneParams s = default_parameters(Fluid::water);
+  for (const auto& p : parameter_table())
+    EXPECT_EQ(format_value(p.get(s)), format_value(p.water_default)) << p.name();
+  s = default_parameters(Fluid::air);
+  for (const auto& p : parameter_table())
+    EXPECT_EQ(format_value(p.get(s)), format_value(p.air_default)) << p.name();
+}
+
+TEST(ParamTable, SuggestionsFindNearMisses) {
+  EXPECT_EQ(suggest_key("grains", "diamter").value_or(""), "diameter");
+  EXPECT_EQ(suggest_key("flow", "ustar").value_or(""), "u_star");
+  EXPECT_EQ(suggest_section("tranport").value_or(""), "transport");
+  EXPECT_FALSE(suggest_key("grains", "zzzzzzzzzz").has_value());
+}
+
+TEST(ParamTable, ValuesAreFormattedAsTomlWouldWriteThem) {
+  EXPECT_EQ(format_value(Value(0.05)), "0.05");
+  EXPECT_EQ(format_value(Value(6.0)), "6.0");
+  EXPECT_EQ(format_value(Value(1e-5)), "1e-05");
+  EXPECT_EQ(format_value(Value(0.1 + 0.2)), "0.30000000000000004"); // shortest exact form
+  EXPECT_EQ(format_value(Value(std::string("open"))), "\"open\"");
+  EXPECT_EQ(format_value(Value(true)), "true");
+  EXPECT_EQ(format_value(Value(12L)), "12");
+}

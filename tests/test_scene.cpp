@@ -1,0 +1,172 @@
+// Scenes: parsing, defaults, overrides and the errors a researcher sees for bad input.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "dunes/io/scene.hpp"
+
+using namespace dunes;
+
+namespace {
+
+// The error message for a scene that must be refused (empty if it was accepted).
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    parse_scene(text, "bad.toml", overrides);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+#define EXPECT_MENTIONS(message, part)                                                           \
+  EXPECT_NE(std::string(message).find(part), std::string::npos)                                 \
+      << "message: " << (message) << "\nlacks: " << (part)
+
+} // namespace
+
+TEST(Scene, EmptySceneTakesTheWaterDefaults) {
+  const Scene s = parse_scene("", "empty.toml");
+  EXPECT_EQ(s.params.model.grid.nx, 4096u);
+  EXPECT_DOUBLE_EQ(s.params.model.grains.diameter, 1.15e-3);
+  EXPECT_DOUBLE_EQ(s.params.model.flow.density, 1000.0);
+  EXPECT_EQ(s.params.model.transport.law, TransportLaw::mpm);
+  EXPECT_DOUBLE_EQ(s.params.model.avalanche.static_angle_deg, 26.0);
+}
+
+TEST(Scene, AirSelectsTheAeolianDefaults) {
+  const Scene s = parse_scene("[flow]\nfluid = \"air\"\n", "air.toml");
+  EXPECT_DOUBLE_EQ(s.params.model.flow.density, 1.225);
+  EXPECT_DOUBLE_EQ(s.params.model.grains.diameter, 250e-6);
+  EXPECT_EQ(s.params.model.transport.law, TransportLaw::aeolian);
+  EXPECT_DOUBLE_EQ(s.params.model.avalanche.static_angle_deg, 34.0);
+  EXPECT_DOUBLE_EQ(s.params.model.avalanche.dynamic_angle_deg, 33.0);
+}
+
+TEST(Scene, ValuesAndOverridesAreApplied) {
+  const Scene s = parse_scene("[grid]\nnx = 256\nlength = 3\n[flow]\nu_star = 0.05\n", "a.toml",
+                              {"flow.u_star=0.077", "initial.shape=gaussian", "grid.boundary=open"});
+  EXPECT_EQ(s.params.model.grid.nx, 256u);
+  EXPECT_DOUBLE_EQ(s.params.model.grid.length, 3.0); // an integer is a fine real
+  EXPECT_DOUBLE_EQ(s.params.model.flow.u_star, 0.077);
+  EXPECT_EQ(s.params.initial.shape, InitialShape::gaussian);
+  EXPECT_EQ(s.params.model.grid.boundary, Boundary::open);
+}
+
+TEST(Scene, EffectiveParametersListEveryKey) {
+  const Scene s = parse_scene("[flow]\nu_star = 0.05\n", "a.toml");
+  bool found = false;
+  for (const auto& [name, value] : s.effective())
+    if (name == "flow.u_star") {
+      found = true;
+      EXPECT_EQ(value, "0.05");
+    }
+  EXPECT_TRUE(found);
+}
+
+TEST(SceneErrors, MisspeltKeyIsNamedWithItsLineAndASuggestion) {
+  const auto m = error_of("[grains]\n\ndiamter = 1e-3\n");
+  EXPECT_MENTIONS(m, "bad.toml:3:");
+  EXPECT_MENTIONS(m, "diamter");
+  EXPECT_MENTIONS(m, "did you mean 'diameter'");
+}
+
+TEST(SceneErrors, KeyInTheWrongSectionPointsToTheRightOne) {
+  const auto m = error_of("[grid]\nu_star = 0.1\n");
+  EXPECT_MENTIONS(m, "flow.u_star");
+}
+
+TEST(SceneErrors, UnknownSectionSuggestsTheClosest) {
+  const auto m = error_of("[grian]\ndiameter = 1e-3\n");
+  EXPECT_MENTIONS(m, "unknown section [grian]");
+  EXPECT_MENTIONS(m, "[grains]");
+}
+
+TEST(SceneErrors, WrongTypesAreRefusedWithTheAllowedValues) {
+  auto m = error_of("[grid]\nnx = \"many\"\n");
+  EXPECT_MENTIONS(m, "bad.toml:2:");
+  EXPECT_MENTIONS(m, "[grid] nx");
+  EXPECT_MENTIONS(m, "an integer in [8,");
+  m = error_of("[grid]\nnx = 4096.5\n");
+  EXPECT_MENTIONS(m, "not an integer");
+  m = error_of("[shear]\nbubble = 1\n");
+  EXPECT_MENTIONS(m, "true or false");
+  m = error_of("[grid]\nboundary = \"circular\"\n");
+  EXPECT_MENTIONS(m, "one of \"periodic\" \"open\"");
+}
+
+TEST(SceneErrors, OutOfRangeValuesNameTheRange) {
+  auto m = error_of("[grains]\npacking = 1.5\n");
+  EXPECT_MENTIONS(m, "out of range");
+  EXPECT_MENTIONS(m, "(0, 1]");
+  m = error_of("[grid]\nlength = -6\n");
+  EXPECT_MENTIONS(m, "[grid] length = -6");
+  EXPECT_MENTIONS(m, "(0,");
+  m = error_of("[grid]\nlength = 0\n");
+  EXPECT_MENTIONS(m, "out of range");
+  m = error_of("[flow]\ndirection = 2\n");
+  EXPECT_MENTIONS(m, "[-1, 1]");
+}
+
+TEST(SceneErrors, NanAndInfinityAreRefused) {
+  EXPECT_MENTIONS(error_of("[grains]\ndiameter = nan\n"), "not a finite number");
+  EXPECT_MENTIONS(error_of("[time]\nduration = inf\n"), "not a finite number");
+  EXPECT_MENTIONS(error_of("[flow]\nu_star = -inf\n"), "not a finite number");
+}
+
+TEST(SceneErrors, SyntaxErrorsGiveTheLine) {
+  const auto m = error_of("[grid]\nnx = 4096\nlength = = 6\n");
+  EXPECT_MENTIONS(m, "bad.toml:3:");
+  EXPECT_MENTIONS(m, "TOML syntax error");
+}
+
+TEST(SceneErrors, KeysOutsideASectionAreRefused) {
+  EXPECT_MENTIONS(error_of("nx = 128\n"), "must be inside a section");
+}
+
+TEST(SceneErrors, OverridesGetTheSameChecks) {
+  EXPECT_MENTIONS(error_of("", {"grains.packing=2"}), "--set grains.packing=2");
+  EXPECT_MENTIONS(error_of("", {"grains.packing=2"}), "out of range");
+  EXPECT_MENTIONS(error_of("", {"grid.nx=abc"}), "nx = \"abc\": not a number");
+  EXPECT_MENTIONS(error_of("", {"grid.nx=12.5"}), "not an integer");
+  EXPECT_MENTIONS(error_of("", {"flow.ustar=0.1"}), "did you mean 'u_star'");
+  EXPECT_MENTIONS(error_of("", {"u_star"}), "expected section.key=value");
+  EXPECT_MENTIONS(error_of("", {"flow.fluid=air"}), "must be set in the scene file");
+}
+
+TEST(SceneErrors, ContradictoryOptionsAreExplained) {
+  EXPECT_MENTIONS(error_of("[avalanche]\nstatic_angle_deg = 20\ndynamic_angle_deg = 25\n"),
+                  "must not exceed avalanche.static_angle_deg");
+  EXPECT_MENTIONS(error_of("[shear]\nseparation_angle_deg = 28\n"), "a bubble would never form");
+  EXPECT_MENTIONS(error_of("[flow]\ninflux_fraction = 0.5\n"), "needs grid.boundary = \"open\"");
+  EXPECT_MENTIONS(error_of("[transport]\nsaturation_length = 0.01\nsaturation_length_drag = 4\n"),
+                  "not both");
+  EXPECT_MENTIONS(error_of("[initial]\nmass = 2\nheight = 0.07\nlength = 0.4\n"),
+                  "exactly one of initial.height and initial.length");
+  EXPECT_MENTIONS(error_of("[initial]\nshape = \"sinusoid\"\nwavelength = 0.7\n"),
+                  "whole number of wavelengths");
+  EXPECT_MENTIONS(error_of("[initial]\nshape = \"file\"\n"), "needs initial.file");
+  EXPECT_MENTIONS(error_of("[initial]\nfile = \"x.nc\"\n"), "only read with initial.shape");
+  EXPECT_MENTIONS(error_of("[grid]\nlength = 0.3\n"), "longer than the domain");
+  EXPECT_MENTIONS(error_of("[grains]\ndensity = 900\n"), "denser than the fluid");
+}
+
+TEST(SceneErrors, ErrorsNameTheLineOfTheOffendingKey) {
+  const auto m = error_of("[grid]\nnx = 64\n\n[avalanche]\nstatic_angle_deg = 20\n"
+                          "dynamic_angle_deg = 25\n");
+  EXPECT_MENTIONS(m, "bad.toml:6:");
+}
+
+TEST(SceneErrors, MissingFileIsReported) {
+  try {
+    load_scene("/nonexistent/scene.toml");
+    FAIL() << "accepted a missing file";
+  } catch (const SceneError& e) {
+    EXPECT_MENTIONS(e.what(), "/nonexistent/scene.toml: cannot read");
+  }
+}
+
+TEST(Scene, HeapFromMassTakesOneOfHeightOrLength) {
+  const Scene s = parse_scene("[initial]\nmass = 2\nheight = 0.073\n", "m.toml");
+  EXPECT_DOUBLE_EQ(s.params.initial.mass, 2.0);
+}
