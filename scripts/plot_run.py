@@ -53,11 +53,12 @@ class PlotError(Exception):
 def load(path):
     """Open a dunes output file, checking it has the variables we need."""
     if not os.path.isfile(path):
-        raise PlotError(f"no such file: {path}")
+        raise PlotError(f"no such file: {path}" + (" (a directory)" if os.path.isdir(path) else ""))
     try:
         ds = xr.open_dataset(path, decode_times=False)
     except Exception as err:  # netCDF4/xarray raise many types
-        raise PlotError(f"cannot read {path} as netCDF: {err}") from None
+        msg = str(err).split(". ")[0].splitlines()[0]
+        raise PlotError(f"cannot read {path} as netCDF ({type(err).__name__}: {msg})") from None
     missing = [v for v in REQUIRED if v not in ds.variables]
     if missing or ds["h"].dims != ("time", "x"):
         raise PlotError(f"{path} is not a dunes output (missing: {', '.join(missing) or 'h(time, x)'})")
@@ -107,6 +108,8 @@ def window(mask, periodic):
     lo, hi = start - pad, stop + pad
     if not periodic:
         lo, hi = max(lo, 0), min(hi, n - 1)
+    elif lo + hi >= 2 * n:  # keep the window centre inside [0, L)
+        lo, hi = lo - n, hi - n
     return np.arange(lo, hi + 1)
 
 
@@ -132,15 +135,16 @@ def plot_profiles(ds, t, tc, path):
     fig, axes = plt.subplots(len(plist), 1, figsize=(9, 1.2 + 2.4 * len(plist)), sharex=share,
                              squeeze=False, layout="constrained")
     norm = matplotlib.colors.Normalize(t[0], t[-1] if t[-1] > t[0] else t[0] + 1)
-    wrapped = False
-    for ax, (d, idx), snaps, win in zip(axes[:, 0], plist, shown, wins):
+    for k, (ax, (d, idx), snaps, win) in enumerate(zip(axes[:, 0], plist, shown, wins)):
         xw = x[win % n] + length * np.floor_divide(win, n)
         for i in snaps:
             ax.plot(xw, sand[i, win % n], color=CMAP(norm(t[i])), lw=1.3)
-        for b in np.arange(np.ceil(xw[0] / length), xw[-1] / length + 1e-9) * length:
-            if xw[0] < b < xw[-1]:  # periodic boundary inside the view
-                ax.axvline(b, color="0.6", ls=":", lw=1)
-                wrapped = True
+        bounds = [b for b in (0.0, length) if xw[0] < b < xw[-1]]  # periodic boundary in view
+        for b in bounds:
+            ax.axvline(b, color="0.6", ls=":", lw=1)
+        if not share or k == len(plist) - 1:
+            ax.set_xlabel("x (m)" + (f"; periodic, unwrapped across x = 0 = L = {length:g} m (dotted)"
+                                     if bounds else ""))
         ax.set_xlim(xw[0], xw[-1])
         ax.set_ylim(0, 1.1 * max(sand[snaps][:, win % n].max(), SAND_MM))
         span = f"t = {t[idx[0]]:.4g} to {t[idx[-1]]:.4g} s"
@@ -149,16 +153,12 @@ def plot_profiles(ds, t, tc, path):
         ax.set_title(f"{phase_name(d)}: {span}", fontsize=10, loc="left")
         ax.set_ylabel("h - h_floor (mm)")
         ax.grid(alpha=0.3)
-    xlabel = "x (m)"
-    if wrapped:
-        xlabel += f"; periodic, unwrapped across x = 0 = L = {length:g} m (dotted)"
-    for ax in axes[:, 0] if not share else axes[-1:, 0]:
-        ax.set_xlabel(xlabel)
     fig.suptitle(ds.attrs.get("title", os.path.basename(path)), fontsize=10)
     cbar = fig.colorbar(matplotlib.cm.ScalarMappable(norm, CMAP), ax=axes[:, 0], pad=0.02, aspect=30)
     cbar.set_label("t (s)")
     if tc is not None and np.all(np.diff(tc) > 0):
-        sec = cbar.ax.secondary_yaxis("left", functions=(lambda s: np.interp(s, t, tc), lambda r: np.interp(r, tc, t)))
+        to_tc, from_tc = (lambda s: np.interp(s, t, tc)), (lambda r: np.interp(r, tc, t))
+        sec = cbar.ax.secondary_yaxis("left", functions=(to_tc, from_tc))
         sec.set_ylabel("t / t_c")
     return fig
 
