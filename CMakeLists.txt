@@ -57,6 +57,12 @@ add_library(dunes_core
   src/io/output.cpp
   src/io/profile_reader.cpp
   src/run.cpp
+  src/check.cpp
+  src/diagnostics/shape.cpp
+  src/diagnostics/steady.cpp
+  src/diagnostics/static_fraction.cpp
+  src/diagnostics/timescale.cpp
+  src/diagnostics/tracker.cpp
 )
 add_library(dunes::core ALIAS dunes_core)
 target_include_directories(dunes_core PUBLIC

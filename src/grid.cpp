@@ -11,6 +11,15 @@ Grid1D::Grid1D(std::size_t n, double length_m, Boundary b)
     throw std::invalid_argument("Grid1D needs at least 4 cells and a positive length");
 }
 
+double bed_slope(std::span<const double> h, std::size_t i, double dx, bool periodic) {
+  const std::size_t n = h.size();
+  if (i > 0 && i + 1 < n)
+    return (h[i + 1] - h[i - 1]) / (2.0 * dx);
+  if (periodic)
+    return (h[(i + 1) % n] - h[(i + n - 1) % n]) / (2.0 * dx);
+  return i == 0 ? (h[1] - h[0]) / dx : (h[n - 1] - h[n - 2]) / dx;
+}
+
 void mirror_cells(std::span<double> cells) {
   std::reverse(cells.begin(), cells.end());
 }

@@ -15,16 +15,6 @@ namespace {
 double tan_deg(double deg) {
   return std::tan(deg * std::numbers::pi / 180.0);
 }
-
-// dh/dx at cell i: central differences, one-sided at the ends of an open domain.
-double bed_slope(std::span<const double> h, std::size_t i, double dx, bool periodic) {
-  const std::size_t n = h.size();
-  if (i > 0 && i + 1 < n)
-    return (h[i + 1] - h[i - 1]) / (2.0 * dx);
-  if (periodic)
-    return (h[(i + 1) % n] - h[(i + n - 1) % n]) / (2.0 * dx);
-  return i == 0 ? (h[1] - h[0]) / dx : (h[n - 1] - h[n - 2]) / dx;
-}
 } // namespace
 
 ProfileModel::ProfileModel(const ModelParams& params, std::vector<double> floor)

@@ -2,12 +2,12 @@
 
 #include <cmath>
 #include <cstdio>
-#include <sstream>
+#include <limits>
 
+#include "dunes/diagnostics/timescale.hpp"
+#include "dunes/diagnostics/tracker.hpp"
 #include "dunes/io/output.hpp"
-#include "dunes/io/param_table.hpp"
 #include "dunes/io/profile_reader.hpp"
-#include "dunes/physics/saturation.hpp"
 #include "dunes/progress.hpp"
 #include "dunes/simulation.hpp"
 
@@ -34,15 +34,71 @@ double sand_volume(std::span<const double> h, std::span<const double> floor, dou
 }
 
 namespace {
+
 SimulationSettings settings_of(const SceneParams& p) {
   SimulationSettings s;
-  s.end_time = p.time.duration;
   s.control.cfl = p.time.cfl;
   s.control.max_dh = p.time.max_dh_diameters * p.model.grains.diameter;
   s.control.max_dt = p.time.max_dt;
   s.max_steps = p.time.max_steps;
   return s;
 }
+
+TrackerSettings tracker_settings(const SceneParams& p) {
+  const auto& m = p.model;
+  return {p.diagnostics.edge_diameters * m.grains.diameter,
+          p.diagnostics.steady_window_tc,
+          p.diagnostics.steady_tolerance,
+          m.grains.density / m.flow.density,
+          m.grains.diameter,
+          m.flow.u_threshold_tc};
+}
+
+// The scene's schedule; without one, a single phase of time.duration.
+std::vector<FlowPhaseParams> schedule_of(const SceneParams& p) {
+  if (!p.schedule.empty())
+    return p.schedule;
+  FlowPhaseParams one;
+  one.direction = p.model.flow.direction;
+  one.u_star = p.model.flow.u_star;
+  one.end = PhaseEnd::duration;
+  one.duration = p.time.duration;
+  return {one};
+}
+
+std::vector<Phase> phases_of(const std::vector<FlowPhaseParams>& schedule, DuneTracker& tracker,
+                             const TrackerSettings& ts, const Grid1D& grid,
+                             std::span<const double> floor) {
+  std::vector<Phase> phases;
+  for (const auto& sp : schedule) {
+    Phase ph;
+    ph.flow = {sp.u_star, sp.direction};
+    switch (sp.end) {
+    case PhaseEnd::duration:
+      ph.duration = [d = sp.duration](const Simulation&) { return d; };
+      break;
+    case PhaseEnd::end_time:
+      ph.duration = [t = sp.end_time](const Simulation& s) { return t - s.state().time; };
+      break;
+    case PhaseEnd::duration_tc:
+      // t_c of this phase's flow for the dune it starts from.
+      ph.duration = [sp, ts, grid, floor](const Simulation& s) {
+        const DuneShape shape = measure_shape(s.state().h, floor, grid.dx, grid.periodic(),
+                                              sp.direction, ts.edge_height);
+        return sp.duration_tc * time_scale_tc(shape.length, ts.density_ratio, ts.diameter,
+                                              sp.u_star, ts.u_threshold_tc);
+      };
+      break;
+    case PhaseEnd::steady:
+      ph.duration = [d = sp.max_duration](const Simulation&) { return d; };
+      ph.finished = [&tracker](const Simulation&) { return tracker.steady_now(); };
+      break;
+    }
+    phases.push_back(ph);
+  }
+  return phases;
+}
+
 } // namespace
 
 RunSummary run_scene(const Scene& scene, const RunOptions& options) {
@@ -57,31 +113,86 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   OutputWriter writer(summary.output_path, grid, bed.floor, scene,
                       {options.command_line, options.overwrite});
 
+  const TrackerSettings ts = tracker_settings(p);
+  DuneTracker tracker(grid, bed.floor, ts);
   State state;
   state.h = std::move(bed.h);
   Simulation sim(model, std::move(state), settings_of(p));
+  const auto schedule = schedule_of(p);
+  sim.set_phases(phases_of(schedule, tracker, ts, grid, model.floor()));
 
-  std::vector<double> q(grid.nx + 1);
+  // Diagnostics: a sample on their own schedule, the static fraction after every step.
+  sim.on_phase_start([&](Simulation& s) {
+    tracker.begin_phase(s.state().time, s.state().h, s.model().flow(), s.phase());
+  });
+  sim.every_step([&](Simulation& s) { tracker.after_step(s.state().h); });
+  sim.every(p.diagnostics.every, [&](Simulation& s) {
+    if (tracker.samples().empty() || tracker.samples().back().time != s.state().time)
+      tracker.sample(s.state().time, s.state().h);
+  });
+
+  // Output records; t_over_tc is provisional until the phase's developed length is known.
+  std::vector<double> q(grid.nx + 1), slope(grid.nx);
+  std::vector<std::size_t> record_phase;
+  std::vector<double> record_time;
   sim.every(p.output.every, [&](Simulation& s) {
     const auto& st = s.state();
     s.model().face_fluxes(st.h, 0.0, q); // the fields of the state being written
+    slope_angles(st.h, grid.dx, grid.periodic(), slope);
     const auto& f = s.model().fields();
+    const DuneSample& d = tracker.samples().back().time == st.time ? tracker.samples().back()
+                                                                   : tracker.sample(st.time, st.h);
+    const double since = st.time - s.phase_start();
     Snapshot snap;
     snap.time = st.time;
-    snap.h = st.h;
-    snap.h_flow = f.surface;
-    snap.tau = f.tau;
-    snap.q = f.q;
-    snap.flow_direction = s.model().flow().direction;
-    snap.u_star = s.model().flow().u_star;
-    snap.sand_volume = sand_volume(st.h, s.model().floor(), grid.dx);
-    snap.sand_in = st.sand_in;
-    snap.sand_out = st.sand_out;
-    snap.dt = s.last_step().dt;
-    snap.steps = static_cast<double>(st.steps);
+    snap.fields = {
+        {"h", st.h}, {"h_flow", f.surface}, {"tau", f.tau}, {"q", f.q}, {"slope_angle", slope}};
+    snap.series = {{"flow_direction", s.model().flow().direction},
+                   {"u_star", s.model().flow().u_star},
+                   {"sand_volume", sand_volume(st.h, s.model().floor(), grid.dx)},
+                   {"sand_in", st.sand_in},
+                   {"sand_out", st.sand_out},
+                   {"dt", s.last_step().dt},
+                   {"steps", static_cast<double>(st.steps)},
+                   {"phase", static_cast<double>(s.phase() + 1)},
+                   {"t_c", d.t_c},
+                   {"t_over_tc", since / d.t_c},
+                   {"crest_height", d.shape.height},
+                   {"dune_length", d.shape.length},
+                   {"stoss_length", d.shape.stoss},
+                   {"Z_over_L", d.Z_over_L},
+                   {"Lstoss_over_L", d.Lstoss_over_L},
+                   {"crest_position", d.crest_position},
+                   {"displacement", d.displacement},
+                   {"migration_speed", d.speed},
+                   {"turnover_time", d.turnover},
+                   {"static_fraction_never_eroded", d.never_eroded},
+                   {"static_fraction_overlap", d.overlap}};
     writer.write(snap);
+    record_phase.push_back(s.phase());
+    record_time.push_back(st.time);
   });
-  Progress progress(p.time.duration, stderr);
+
+  sim.on_phase_end([&](Simulation& s) {
+    const PhaseSummary ps = tracker.end_phase(s.state().time);
+    summary.phases.push_back(ps);
+    // Now t_c of the phase is final: rewrite its records' t_c and t_over_tc.
+    std::size_t first = record_phase.size();
+    while (first > 0 && record_phase[first - 1] == s.phase())
+      --first;
+    std::vector<double> tc(record_phase.size() - first, ps.t_c), ratio;
+    for (std::size_t r = first; r < record_phase.size(); ++r)
+      ratio.push_back((record_time[r] - ps.start) / ps.t_c);
+    writer.rewrite_series("t_c", first, tc);
+    writer.rewrite_series("t_over_tc", first, ratio);
+  });
+
+  double planned = 0.0;
+  for (const auto& sp : schedule)
+    planned += sp.end == PhaseEnd::steady     ? sp.max_duration
+               : sp.end == PhaseEnd::duration ? sp.duration
+                                              : 0.0;
+  Progress progress(planned, stderr);
   if (options.progress)
     sim.every_wall(p.output.progress_every, [&](Simulation& s) { progress.update(s); });
 
@@ -102,44 +213,6 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
       summary.initial_volume > 0.0 ? std::abs(balance) / summary.initial_volume : std::abs(balance);
   summary.records = writer.records();
   return summary;
-}
-
-std::string describe_scene(const Scene& scene) {
-  const auto& m = scene.params.model;
-  std::ostringstream out;
-  out << "# " << scene.source << ": effective parameters\n";
-  std::string section;
-  for (const auto& spec : parameter_table()) {
-    if (spec.section != section) {
-      section = std::string(spec.section);
-      out << "\n[" << section << "]\n";
-    }
-    out << spec.key << " = " << format_value(spec.get(scene.params));
-    if (!spec.units.empty() && spec.units != "1")
-      out << "  # " << spec.units;
-    out << "\n";
-  }
-  const Scales s = derive_scales(m);
-  const SaturatedFlux law(m);
-  const Grid1D grid(m.grid.nx, m.grid.length, m.grid.boundary);
-  const double q0 = law(s.tau0, 0.0);
-  out << "\n# derived scales\n";
-  out << "L_drag = " << s.drag_length << " m  (s d)\n";
-  out << "L_sat = " << s.saturation_length << " m  (" << s.saturation_length / s.drag_length
-      << " L_drag, " << s.saturation_length / grid.dx << " cells)\n";
-  out << "dx = " << grid.dx << " m\n";
-  out << "shields_number = " << s.shields << "  (threshold " << m.transport.threshold_shields
-      << ", u*/u_t = " << (s.u_threshold > 0 ? m.flow.u_star / s.u_threshold : 0.0) << ")\n";
-  out << "Re_star = " << m.flow.u_star * m.grains.diameter / m.flow.viscosity << "\n";
-  out << "tau0 = " << s.tau0 << " Pa, tau_threshold = " << s.tau_threshold << " Pa\n";
-  out << "q_sat_flat = " << q0 << " m2/s (bulk volume per unit width)\n";
-  // The stability step on a flat bed, from the linearised scheme.
-  ProfileModel model(m, std::vector<double>(grid.nx, 0.0));
-  std::vector<double> flat(grid.nx, 1.0), q(grid.nx + 1);
-  model.face_fluxes(flat, 0.0, q);
-  out << "stability_step_flat_bed = " << model.stable_step(1.0) << " s  (SSP-RK3 limit; runs use "
-      << scene.params.time.cfl << " of it)\n";
-  return out.str();
 }
 
 } // namespace dunes

@@ -10,12 +10,24 @@ Simulation::Simulation(ProfileModel& model, State initial, SimulationSettings se
     : model_(model), state_(std::move(initial)), settings_(settings), stepper_(model.grid().nx),
       start_(std::chrono::steady_clock::now()) {}
 
+void Simulation::set_phases(std::vector<Phase> phases) {
+  phases_ = std::move(phases);
+}
+
 void Simulation::every(double interval, Callback f) {
   on_time_.push_back({interval, state_.time, std::move(f)});
 }
-
 void Simulation::every_wall(double seconds, Callback f) {
   on_wall_.push_back({seconds, seconds, std::move(f)});
+}
+void Simulation::every_step(Callback f) {
+  on_step_.push_back(std::move(f));
+}
+void Simulation::on_phase_start(Callback f) {
+  on_start_.push_back(std::move(f));
+}
+void Simulation::on_phase_end(Callback f) {
+  on_end_.push_back(std::move(f));
 }
 
 double Simulation::wall_seconds() const {
@@ -35,21 +47,47 @@ void Simulation::check_finite() const {
   }
 }
 
+void Simulation::run(double duration) {
+  const Flow flow = model_.flow();
+  phases_ = {Phase{flow, [duration](const Simulation&) { return duration; }, {}}};
+  run();
+}
+
 void Simulation::run() {
-  const double end = settings_.end_time;
-  // Events closer than this to the current time count as reached (round-off in t + dt).
-  const double slack = 1e-12 * std::max(1.0, end);
-  auto fire_due = [&] {
+  for (auto& s : on_time_)
+    s.next = state_.time;
+  for (phase_ = 0; phase_ < phases_.size() && !stop_requested_; ++phase_) {
+    const Phase& p = phases_[phase_];
+    model_.set_flow(p.flow);
+    phase_start_ = state_.time;
+    ended_early_ = false;
+    phase_end_ = phase_start_ + p.duration(*this);
+    for (auto& f : on_start_)
+      f(*this);
+    run_phase();
+    for (auto& f : on_end_)
+      f(*this);
+  }
+  phase_ = std::min(phase_, phases_.empty() ? 0 : phases_.size() - 1);
+}
+
+void Simulation::run_phase() {
+  const Phase& p = phases_[phase_];
+  const double end = phase_end_;
+  // Times closer than this count as reached (round-off in t + dt).
+  const double slack = 1e-12 * std::max(1.0, std::abs(end));
+  auto fire_due = [&](bool phase_over) {
     for (auto& s : on_time_) {
-      if (state_.time + slack >= s.next) {
+      if ((phase_over || state_.time + slack >= s.next) && s.last != state_.time) {
         s.f(*this);
-        s.next = std::min(end, s.next + s.interval);
-        if (s.next <= state_.time + slack)
-          s.next = end + 1.0; // nothing left but the end itself
+        s.last = state_.time;
+        while (s.next <= state_.time + slack)
+          s.next += s.interval;
       }
     }
   };
-  fire_due();
+  if (phase_ == 0)
+    fire_due(false);
   while (state_.time + slack < end && !stop_requested_) {
     if (state_.steps >= settings_.max_steps)
       throw NumericalError(
@@ -65,7 +103,15 @@ void Simulation::run() {
       throw NumericalError("the time step collapsed to " + std::to_string(last_.dt) +
                            " s at t = " + std::to_string(state_.time) + " s");
     check_finite();
-    fire_due();
+    for (auto& f : on_step_)
+      f(*this);
+    const bool over = state_.time + slack >= end;
+    if (!over)
+      fire_due(false);
+    if (!over && p.finished && p.finished(*this)) {
+      ended_early_ = true;
+      break;
+    }
     const double wall = wall_seconds();
     for (auto& s : on_wall_)
       if (wall >= s.next) {
@@ -73,6 +119,7 @@ void Simulation::run() {
         s.next = wall + s.interval;
       }
   }
+  fire_due(true); // every schedule records the end of the phase
 }
 
 } // namespace dunes

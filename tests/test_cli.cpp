@@ -94,12 +94,14 @@ TEST(Cli, RunStartsFromAnEarlierOutput) {
                first.string());
   ASSERT_EQ(r.status, 0) << r.output;
   const fs::path scene = write_scene(
-      "next.toml", "[grid]\nnx = 128\nlength = 1.0\n[initial]\nshape = \"file\"\nfile = \"first.nc\"\n"
-                   "[time]\nduration = 1\n[flow]\ndirection = -1\n");
+      "next.toml",
+      "[grid]\nnx = 128\nlength = 1.0\n[initial]\nshape = \"file\"\nfile = \"first.nc\"\n"
+      "[time]\nduration = 1\n[flow]\ndirection = -1\n");
   r = run("run " + scene.string() + " -q --overwrite -o " + (scratch() / "next.nc").string());
   EXPECT_EQ(r.status, 0) << r.output;
   const fs::path wrong = write_scene(
-      "wrong.toml", "[grid]\nnx = 64\nlength = 1.0\n[initial]\nshape = \"file\"\nfile = \"first.nc\"\n");
+      "wrong.toml",
+      "[grid]\nnx = 64\nlength = 1.0\n[initial]\nshape = \"file\"\nfile = \"first.nc\"\n");
   r = run("run " + wrong.string() + " -q --overwrite -o " + (scratch() / "wrong.nc").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("initial.file: h has 128 cells but grid.nx = 64"), std::string::npos)

@@ -15,8 +15,7 @@ TEST(Initial, HeapFromMassHoldsThatMass) {
   p.height = 0.073;
   const GrainParams g;
   const HeapShape heap = heap_shape(p, g);
-  EXPECT_NEAR(0.5 * heap.height * heap.length, heap_cross_section(2.0, 2500.0, 0.6, 0.09),
-              1e-12);
+  EXPECT_NEAR(0.5 * heap.height * heap.length, heap_cross_section(2.0, 2500.0, 0.6, 0.09), 1e-12);
   const Grid1D grid(4096, 6.0, Boundary::periodic);
   const InitialBed bed = make_initial_bed(grid, p, g);
   const double area = std::accumulate(bed.h.begin(), bed.h.end(), 0.0) * grid.dx;

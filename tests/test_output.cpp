@@ -4,6 +4,7 @@
 #include <netcdf.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <vector>
@@ -28,12 +29,8 @@ void write_records(const std::string& path, const Grid1D& grid, int records, boo
       h[i] = 0.01 * r + 0.001 * static_cast<double>(i);
     Snapshot s;
     s.time = 10.0 * r;
-    s.h = h;
-    s.h_flow = h;
-    s.tau = h;
-    s.q = q;
-    s.flow_direction = 1;
-    s.sand_volume = 0.5;
+    s.fields = {{"h", h}, {"h_flow", h}, {"tau", h}, {"q", q}, {"slope_angle", h}};
+    s.series = {{"flow_direction", 1.0}, {"sand_volume", 0.5}};
     out.write(s);
   }
 }
@@ -53,12 +50,38 @@ TEST(Output, RecordsAndMetadataCanBeReadBack) {
   EXPECT_NE(f.text_attribute(nc::global, "scene_text").find("nx = 16"), std::string::npos);
   EXPECT_EQ(f.text_attribute(f.variable("h"), "units"), "m");
   EXPECT_EQ(f.text_attribute(f.variable("q"), "units"), "m2 s-1");
-  EXPECT_NE(f.text_attribute(f.variable("time"), "units").find("seconds since"),
-            std::string::npos);
+  EXPECT_NE(f.text_attribute(f.variable("time"), "units").find("seconds since"), std::string::npos);
   std::array<std::size_t, 1> start{2}, one{1};
   double t = 0.0;
   f.read(f.variable("time"), start, one, &t);
   EXPECT_DOUBLE_EQ(t, 20.0);
+}
+
+TEST(Output, SeriesLeftOutAreNaNAndCanBeRewritten) {
+  const Grid1D grid(16, 1.6, Boundary::periodic);
+  const auto path = temp_path("dunes_test_rewrite.nc");
+  {
+    const Scene scene = parse_scene("", "tiny.toml");
+    std::vector<double> floor(16, 0.0), h(16, 0.1), q(17, 0.0);
+    OutputWriter out(path, grid, floor, scene, {"", true});
+    for (int r = 0; r < 3; ++r) {
+      Snapshot s;
+      s.time = r;
+      s.fields = {{"h", h}, {"h_flow", h}, {"tau", h}, {"q", q}, {"slope_angle", h}};
+      out.write(s);
+    }
+    const std::vector<double> ratio{0.5, 1.0};
+    out.rewrite_series("t_over_tc", 1, ratio);
+  }
+  nc::File f(path, nc::Mode::read);
+  std::array<double, 3> v{};
+  const std::array<std::size_t, 1> start{0}, count{3};
+  f.read(f.variable("t_over_tc"), start, count, v.data());
+  EXPECT_TRUE(std::isnan(v[0]));
+  EXPECT_EQ(v[1], 0.5);
+  EXPECT_EQ(v[2], 1.0);
+  f.read(f.variable("crest_height"), start, count, v.data());
+  EXPECT_TRUE(std::isnan(v[2]));
 }
 
 TEST(Output, AnExistingFileIsNotOverwrittenSilently) {

@@ -22,6 +22,8 @@ TEST(ParamTable, EveryEntryIsDocumentedAndUnique) {
 
 TEST(ParamTable, DefaultsLieInTheirRanges) {
   for (const auto& p : parameter_table()) {
+    if (is_phase_key(p))
+      continue; // a phase's ends default to "not given" (0), outside their ranges on purpose
     for (const Value& v : {p.water_default, p.air_default}) {
       if (p.kind == Kind::real) {
         EXPECT_TRUE(p.range.contains(std::get<double>(v))) << p.name();
@@ -34,9 +36,11 @@ TEST(ParamTable, DefaultsLieInTheirRanges) {
 
 TEST(ParamTable, SetAndGetRoundTrip) {
   SceneParams s = default_parameters(Fluid::water);
+  s.schedule = {default_phase()};
   for (const auto& p : parameter_table())
     EXPECT_EQ(format_value(p.get(s)), format_value(p.water_default)) << p.name();
   s = default_parameters(Fluid::air);
+  s.schedule = {default_phase()};
   for (const auto& p : parameter_table())
     EXPECT_EQ(format_value(p.get(s)), format_value(p.air_default)) << p.name();
 }

@@ -19,8 +19,8 @@ std::string error_of(const std::string& text, const std::vector<std::string>& ov
   return "";
 }
 
-#define EXPECT_MENTIONS(message, part)                                                           \
-  EXPECT_NE(std::string(message).find(part), std::string::npos)                                 \
+#define EXPECT_MENTIONS(message, part)                                                             \
+  EXPECT_NE(std::string(message).find(part), std::string::npos)                                    \
       << "message: " << (message) << "\nlacks: " << (part)
 
 } // namespace
@@ -44,8 +44,9 @@ TEST(Scene, AirSelectsTheAeolianDefaults) {
 }
 
 TEST(Scene, ValuesAndOverridesAreApplied) {
-  const Scene s = parse_scene("[grid]\nnx = 256\nlength = 3\n[flow]\nu_star = 0.05\n", "a.toml",
-                              {"flow.u_star=0.077", "initial.shape=gaussian", "grid.boundary=open"});
+  const Scene s =
+      parse_scene("[grid]\nnx = 256\nlength = 3\n[flow]\nu_star = 0.05\n", "a.toml",
+                  {"flow.u_star=0.077", "initial.shape=gaussian", "grid.boundary=open"});
   EXPECT_EQ(s.params.model.grid.nx, 256u);
   EXPECT_DOUBLE_EQ(s.params.model.grid.length, 3.0); // an integer is a fine real
   EXPECT_DOUBLE_EQ(s.params.model.flow.u_star, 0.077);

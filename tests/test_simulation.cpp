@@ -26,11 +26,10 @@ TEST(Simulation, CallbacksLandExactlyOnTheirTimes) {
   State s;
   s.h = bump(128);
   SimulationSettings settings;
-  settings.end_time = 1.0;
   Simulation sim(model, s, settings);
   std::vector<double> times;
   sim.every(0.3, [&](Simulation& r) { times.push_back(r.state().time); });
-  sim.run();
+  sim.run(1.0);
   ASSERT_EQ(times.size(), 5u); // 0, 0.3, 0.6, 0.9 and the end
   EXPECT_EQ(times[0], 0.0);
   EXPECT_DOUBLE_EQ(times[1], 0.3);
@@ -46,9 +45,8 @@ TEST(Simulation, StoppedFlowMovesNothingButAvalanches) {
   State s;
   s.h = bump(128); // a vertical step: avalanches flatten it to the dynamic angle
   SimulationSettings settings;
-  settings.end_time = 5.0;
   Simulation sim(model, s, settings);
-  sim.run();
+  sim.run(5.0);
   const auto& h = sim.state().h;
   double steepest = 0.0;
   for (std::size_t i = 0; i + 1 < h.size(); ++i)
@@ -62,8 +60,54 @@ TEST(Simulation, MaxStepsIsAGuard) {
   State s;
   s.h = bump(128);
   SimulationSettings settings;
-  settings.end_time = 100.0;
   settings.max_steps = 10;
   Simulation sim(model, s, settings);
-  EXPECT_THROW(sim.run(), NumericalError);
+  EXPECT_THROW(sim.run(100.0), NumericalError);
+}
+
+TEST(Simulation, PhasesChangeTheFlowExactlyOnTime) {
+  ProfileModel model(ring(), std::vector<double>(128, 0.0));
+  State s;
+  s.h = bump(128);
+  Simulation sim(model, s, SimulationSettings{});
+  auto lasting = [](double d) { return [d](const Simulation&) { return d; }; };
+  sim.set_phases({Phase{{0.103, +1}, lasting(0.25), {}}, Phase{{0.0, 0}, lasting(0.1), {}},
+                  Phase{{0.08, -1}, lasting(0.3), {}}});
+  std::vector<std::pair<double, int>> starts;
+  std::vector<double> ends, records;
+  sim.on_phase_start(
+      [&](Simulation& r) { starts.emplace_back(r.state().time, r.model().flow().direction); });
+  sim.on_phase_end([&](Simulation& r) { ends.push_back(r.state().time); });
+  sim.every(0.2, [&](Simulation& r) { records.push_back(r.state().time); });
+  sim.run();
+  ASSERT_EQ(starts.size(), 3u);
+  EXPECT_EQ(starts[1].first, 0.25);
+  EXPECT_EQ(starts[1].second, 0);
+  EXPECT_EQ(starts[2].second, -1);
+  EXPECT_EQ(ends[2], 0.25 + 0.1 + 0.3);
+  EXPECT_EQ(sim.model().flow().u_star, 0.08);
+  // Records at 0, 0.2, each phase end (0.25, 0.35), 0.4, 0.6 and the end 0.65, none twice.
+  const std::vector<double> expected{0.0, 0.2, 0.25, 0.35, 0.4, 0.6, 0.65};
+  ASSERT_EQ(records.size(), expected.size());
+  for (std::size_t k = 0; k < expected.size(); ++k)
+    EXPECT_NEAR(records[k], expected[k], 1e-12);
+}
+
+TEST(Simulation, ACriterionEndsAPhaseEarly) {
+  ProfileModel model(ring(), std::vector<double>(128, 0.0));
+  State s;
+  s.h = bump(128);
+  Simulation sim(model, s, SimulationSettings{});
+  sim.set_phases({Phase{{0.103, 1},
+                        [](const Simulation&) { return 10.0; },
+                        [](const Simulation& r) { return r.state().steps >= 5; }},
+                  Phase{{0.103, -1}, [](const Simulation&) { return 0.01; }, {}}});
+  bool early = false;
+  sim.on_phase_end([&](Simulation& r) {
+    if (r.phase() == 0)
+      early = r.phase_ended_early();
+  });
+  sim.run();
+  EXPECT_TRUE(early);
+  EXPECT_LT(sim.state().time, 1.0);
 }

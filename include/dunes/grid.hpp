@@ -23,6 +23,9 @@ struct Grid1D {
   bool periodic() const { return boundary == Boundary::periodic; }
 };
 
+// dh/dx at cell i: central differences, one-sided at the ends of an open domain.
+double bed_slope(std::span<const double> h, std::size_t i, double dx, bool periodic);
+
 // The mirror x -> L - x that turns a flow in -x into a flow in +x (physics.md §2.1, §10.6):
 // cell i maps to cell nx-1-i.
 void mirror_cells(std::span<double> cells);

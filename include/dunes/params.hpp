@@ -4,6 +4,7 @@
 // and meaning; the defaults below only make a default-constructed struct usable in tests and
 // match the table's "water" column (physics.md §9.1).
 #include <string>
+#include <vector>
 
 #include "dunes/grid.hpp"
 
@@ -87,6 +88,27 @@ struct InitialParams {
   long time_index = -1;        // record of that file (-1 = last)
 };
 
+enum class PhaseEnd { duration, end_time, duration_tc, steady };
+
+// One phase of a flow schedule ([[flow.phase]] in a scene).
+struct FlowPhaseParams {
+  int direction = 1;    // +1, -1, 0 (stopped)
+  double u_star = -1.0; // m/s; < 0: flow.u_star
+  PhaseEnd end = PhaseEnd::duration;
+  double duration = 0.0;     // s (end = duration)
+  double end_time = 0.0;     // s since the run began (end = end_time)
+  double duration_tc = 0.0;  // multiples of t_c (end = duration_tc)
+  bool steady = false;       // end when the dune is steady (end = steady)
+  double max_duration = 0.0; // s, guard of a steady phase
+};
+
+struct DiagnosticsParams {
+  double edge_diameters = 1.0;    // sand thinner than this many d is not part of the dune
+  double steady_window_tc = 1.0;  // steady window in t_c
+  double steady_tolerance = 0.02; // relative band of Z/L and L_stoss/L over the window
+  double every = 0.1;             // s between samples
+};
+
 struct OutputParams {
   std::string file = "dunes_out.nc";
   double every = 10.0;         // s of simulated time between records
@@ -104,6 +126,8 @@ struct ModelParams {
 
 struct SceneParams {
   ModelParams model;
+  std::vector<FlowPhaseParams> schedule; // empty: one phase of time.duration
+  DiagnosticsParams diagnostics;
   TimeParams time;
   InitialParams initial;
   OutputParams output;

@@ -3,6 +3,7 @@
 // progress. The CLI, tests and benchmarks use these; the physics knows nothing of them.
 #include <string>
 
+#include "dunes/diagnostics/tracker.hpp"
 #include "dunes/initial.hpp"
 #include "dunes/io/scene.hpp"
 #include "dunes/model.hpp"
@@ -26,6 +27,7 @@ struct RunSummary {
   double mass_error = 0.0; // |V - V0 - in + out| / V0
   std::string output_path;
   std::size_t records = 0;
+  std::vector<PhaseSummary> phases;
 };
 
 // The initial bed of a scene, read from initial.file where the scene says so.

@@ -1,9 +1,12 @@
 #pragma once
-// A Simulation owns the time loop: it steps a model until the end time, shortens steps to land
-// exactly on scheduled events, calls plugged-in callbacks (output, progress) on their schedules,
-// and stops a run whose state stops being finite.
+// A Simulation owns the time loop. It runs a schedule of flow phases (each with its flow and its
+// end: a duration fixed when the phase starts, or earlier when a plugged-in criterion says so),
+// shortens steps to land exactly on phase ends and scheduled times, calls plugged-in callbacks
+// (output, diagnostics, progress) on their schedules, and stops a run whose state stops being
+// finite. The model knows only the physics.
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -18,8 +21,17 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+class Simulation;
+
+struct Phase {
+  Flow flow;
+  // Longest duration (s), evaluated when the phase starts (so it may depend on the state).
+  std::function<double(const Simulation&)> duration;
+  // Ends the phase early when it returns true; checked after every step. May be empty.
+  std::function<bool(const Simulation&)> finished;
+};
+
 struct SimulationSettings {
-  double end_time = 0.0; // s
   StepControl control;
   long max_steps = 100000000;
 };
@@ -30,19 +42,33 @@ public:
 
   Simulation(ProfileModel& model, State initial, SimulationSettings settings);
 
-  // Calls `f` at the start, at every multiple of `interval` (s of simulated time, landed on
-  // exactly) and at the end.
-  void every(double interval, Callback f);
-  // Calls `f` every `seconds` of wall-clock time (not at exact simulated times).
-  void every_wall(double seconds, Callback f);
+  // The schedule; without one, run() needs run_for() semantics: see run(duration).
+  void set_phases(std::vector<Phase> phases);
 
-  void run();
+  // Calls `f` at the start, at every multiple of `interval` (s of simulated time, landed on
+  // exactly), at the end of every phase and at the end.
+  void every(double interval, Callback f);
+  // Calls `f` every `seconds` of wall-clock time.
+  void every_wall(double seconds, Callback f);
+  // Calls `f` after every step (cheap observers only).
+  void every_step(Callback f);
+  // Calls `f` when a phase has started (its flow set) and when it has ended.
+  void on_phase_start(Callback f);
+  void on_phase_end(Callback f);
+
+  void run();                // the schedule
+  void run(double duration); // one phase with the model's current flow
   void request_stop() { stop_requested_ = true; }
 
   ProfileModel& model() { return model_; }
+  const ProfileModel& model() const { return model_; }
   const State& state() const { return state_; }
   const StepReport& last_step() const { return last_; }
-  const SimulationSettings& settings() const { return settings_; }
+  std::size_t phase() const { return phase_; } // index of the current phase
+  std::size_t phase_count() const { return phases_.size(); }
+  double phase_start() const { return phase_start_; } // s
+  double phase_end() const { return phase_end_; }     // s, the longest end of this phase
+  bool phase_ended_early() const { return ended_early_; }
   double wall_seconds() const;
 
 private:
@@ -50,7 +76,9 @@ private:
     double interval;
     double next;
     Callback f;
+    double last = -std::numeric_limits<double>::infinity(); // time of the last call
   };
+  void run_phase();
   void check_finite() const;
 
   ProfileModel& model_;
@@ -58,8 +86,12 @@ private:
   SimulationSettings settings_;
   ExplicitStepper stepper_;
   StepReport last_;
-  std::vector<Scheduled> on_time_;
-  std::vector<Scheduled> on_wall_;
+  std::vector<Phase> phases_;
+  std::vector<Scheduled> on_time_, on_wall_;
+  std::vector<Callback> on_step_, on_start_, on_end_;
+  std::size_t phase_ = 0;
+  double phase_start_ = 0.0, phase_end_ = 0.0;
+  bool ended_early_ = false;
   std::chrono::steady_clock::time_point start_;
   bool stop_requested_ = false;
 };

@@ -1,6 +1,7 @@
 // The `dunes` command line: run and check scenes.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -23,9 +24,40 @@ std::string joined(int argc, char** argv) {
   return out;
 }
 
+const char* direction_name(int d) {
+  return d > 0 ? "+x" : d < 0 ? "-x" : "stopped";
+}
+
+void print_phases(const std::vector<dunes::PhaseSummary>& phases) {
+  std::printf("phase  flow     u*(m/s)  duration(s)  steady  T(s)     L_eq(m)  t_c(s)   T/t_c   "
+              "Z(m)     Z/L     Ls/L   static(never-eroded)  static(overlap)\n");
+  std::printf("(shape at the end of each phase; static fractions when the plateau began)\n");
+  for (const auto& p : phases) {
+    const double T = p.development_time;
+    std::printf("%-6zu %-8s %-8.4g %-12.6g %-7s %-8.4g %-8.4g %-8.4g %-7.3f %-8.4g %-7.4f %-6.3f "
+                "%-21.3f %.3f\n",
+                p.index + 1, direction_name(p.direction), p.u_star, p.end - p.start,
+                p.steady ? "yes" : "no", p.steady ? T : NAN, p.L_eq, p.t_c,
+                p.steady ? T / p.t_c : NAN, p.last.shape.height, p.last.Z_over_L,
+                p.last.Lstoss_over_L, p.developed.never_eroded, p.developed.overlap);
+  }
+  // Development, then reversal: the first phase and the first later one against its flow.
+  if (phases.empty() || !phases.front().steady)
+    return;
+  const auto& dev = phases.front();
+  for (const auto& p : phases)
+    if (p.direction == -dev.direction && p.direction != 0 && p.steady) {
+      std::printf("T_dev/t_c = %.3f, T_rev/t_c = %.3f, T_rev/T_dev = %.3f\n",
+                  dev.development_time / dev.t_c, p.development_time / p.t_c,
+                  p.development_time / dev.development_time);
+      break;
+    }
+}
+
 void print_summary(const dunes::RunSummary& s) {
   std::printf("run finished: t = %.6g s, %ld steps, %.2f s wall\n", s.end_time, s.steps,
               s.wall_seconds);
+  print_phases(s.phases);
   std::printf("output: %s (%zu records)\n", s.output_path.c_str(), s.records);
   std::printf("sand volume per unit width: initial %.9g m2, final %.9g m2, in %.3g m2, out %.3g "
               "m2\n",

@@ -2,7 +2,9 @@
 
 #include <netcdf.h>
 
+#include <algorithm>
 #include <array>
+#include <limits>
 #include <stdexcept>
 
 #include "dunes/fields.hpp"
@@ -11,39 +13,9 @@
 
 namespace dunes {
 
-std::span<const double> Snapshot::field(std::string_view name) const {
-  if (name == "h")
-    return h;
-  if (name == "h_flow")
-    return h_flow;
-  if (name == "tau")
-    return tau;
-  if (name == "q")
-    return q;
-  throw std::out_of_range("snapshot has no field " + std::string(name));
-}
-
-double Snapshot::series(std::string_view name) const {
-  if (name == "flow_direction")
-    return flow_direction;
-  if (name == "u_star")
-    return u_star;
-  if (name == "sand_volume")
-    return sand_volume;
-  if (name == "sand_in")
-    return sand_in;
-  if (name == "sand_out")
-    return sand_out;
-  if (name == "dt")
-    return dt;
-  if (name == "steps")
-    return steps;
-  throw std::out_of_range("snapshot has no series " + std::string(name));
-}
-
 OutputWriter::OutputWriter(const std::string& path, const Grid1D& grid,
                            std::span<const double> floor, const Scene& scene, const RunInfo& info)
-    : file_(path, info.overwrite ? nc::Mode::overwrite : nc::Mode::create_new), nx_(grid.nx) {
+    : file_(path, info.overwrite ? nc::Mode::overwrite : nc::Mode::create_new) {
   const int time_dim = file_.define_dimension("time", 0);
   const int x_dim = file_.define_dimension("x", grid.nx);
   const int face_dim = file_.define_dimension("x_face", grid.nx + 1);
@@ -109,6 +81,13 @@ OutputWriter::OutputWriter(const std::string& path, const Grid1D& grid,
   file_.sync();
 }
 
+int OutputWriter::variable(std::string_view name) const {
+  for (const auto& [n, v] : vars_)
+    if (n == name)
+      return v;
+  throw std::out_of_range("no output variable " + std::string(name));
+}
+
 void OutputWriter::write(const Snapshot& s) {
   const std::array<std::size_t, 2> start{records_, 0};
   const std::array<std::size_t, 2> one{1, 1};
@@ -116,15 +95,30 @@ void OutputWriter::write(const Snapshot& s) {
   for (const auto& [name, var] : vars_) {
     const FieldInfo& f = field_info(name);
     if (f.location == FieldLocation::series) {
-      const double v = s.series(name);
+      double v = std::numeric_limits<double>::quiet_NaN();
+      for (const auto& [n, value] : s.series)
+        if (n == name)
+          v = value;
       file_.write(var, std::span(start).first(1), std::span(one).first(1), &v);
     } else {
-      const auto data = s.field(name);
-      const std::array<std::size_t, 2> count{1, data.size()};
-      file_.write(var, start, count, data.data());
+      const auto it = std::find_if(s.fields.begin(), s.fields.end(),
+                                   [&](const auto& p) { return p.first == name; });
+      if (it == s.fields.end())
+        throw std::logic_error("snapshot lacks the field " + name);
+      const std::array<std::size_t, 2> count{1, it->second.size()};
+      file_.write(var, start, count, it->second.data());
     }
   }
   ++records_;
+  file_.sync();
+}
+
+void OutputWriter::rewrite_series(std::string_view name, std::size_t first,
+                                  std::span<const double> values) {
+  if (values.empty())
+    return;
+  const std::array<std::size_t, 1> start{first}, count{values.size()};
+  file_.write(variable(name), start, count, values.data());
   file_.sync();
 }
 

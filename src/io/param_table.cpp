@@ -288,6 +288,40 @@ std::vector<ParamSpec> build_table() {
     integer("initial", "time_index", "1", -1, -1, closed(-1, 1e15),
             "record of that file to start from (-1: the last)", "",
             [](Scene& p) -> long& { return p.initial.time_index; }),
+    // [[flow.phase]]: one table per phase of a schedule; each sets exactly one end.
+    integer("flow.phase", "direction", "1", 1, 1, closed(-1, 1),
+            "flow direction of the phase: +1, -1 or 0 (stopped)", "§2.1",
+            [](Scene& p) -> int& { return p.schedule.back().direction; }),
+    real("flow.phase", "u_star", "m s-1", -1.0, -1.0, {-1.0, 10.0, false, false},
+         "shear velocity of the phase (-1: flow.u_star)", "§2.1",
+         [](Scene& p) -> double& { return p.schedule.back().u_star; }),
+    real("flow.phase", "duration", "s", 0.0, 0.0, positive(1e12), "the phase lasts this long",
+         "", [](Scene& p) -> double& { return p.schedule.back().duration; }),
+    real("flow.phase", "end_time", "s", 0.0, 0.0, positive(1e12),
+         "the phase ends at this time since the run began", "",
+         [](Scene& p) -> double& { return p.schedule.back().end_time; }),
+    real("flow.phase", "duration_tc", "1", 0.0, 0.0, positive(1e9),
+         "the phase lasts this many t_c (t_c from the dune length when the phase starts)",
+         "§8.1", [](Scene& p) -> double& { return p.schedule.back().duration_tc; }),
+    boolean("flow.phase", "steady", false, false,
+            "the phase ends when the dune is steady (see [diagnostics]); needs max_duration",
+            "§8.3", [](Scene& p) -> bool& { return p.schedule.back().steady; }),
+    real("flow.phase", "max_duration", "s", 0.0, 0.0, positive(1e12),
+         "guard: longest duration of a steady phase", "",
+         [](Scene& p) -> double& { return p.schedule.back().max_duration; }),
+    // [diagnostics]
+    real("diagnostics", "edge_diameters", "1", 1.0, 1.0, positive(1e6),
+         "height (in d) above the base level where a dune's edges are placed", "§8.3",
+         [](Scene& p) -> double& { return p.diagnostics.edge_diameters; }),
+    real("diagnostics", "steady_window_tc", "1", 1.0, 1.0, positive(1e6),
+         "steady when Z/L and L_stoss/L stay in their band over this many t_c", "§8.3",
+         [](Scene& p) -> double& { return p.diagnostics.steady_window_tc; }),
+    real("diagnostics", "steady_tolerance", "1", 0.02, 0.02, positive(1.0),
+         "relative half-width of the band of the steady criterion", "§8.3",
+         [](Scene& p) -> double& { return p.diagnostics.steady_tolerance; }),
+    real("diagnostics", "every", "s", 0.1, 3600.0, positive(1e12),
+         "simulated time between diagnostic samples", "",
+         [](Scene& p) -> double& { return p.diagnostics.every; }),
     // [output]
     text("output", "file", "dunes_out.nc", "netCDF output file (the -o option overrides it)",
          [](Scene& p) -> std::string& { return p.output.file; }),
@@ -312,8 +346,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   for (std::size_t i = 1; i <= a.size(); ++i)
     for (std::size_t j = 1; j <= b.size(); ++j) {
       const bool same = std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
-      std::size_t v = std::min({d[(i - 1) * w + j] + 1, d[i * w + j - 1] + 1,
-                                d[(i - 1) * w + j - 1] + (same ? 0 : 1)});
+      std::size_t v = std::min(
+          {d[(i - 1) * w + j] + 1, d[i * w + j - 1] + 1, d[(i - 1) * w + j - 1] + (same ? 0 : 1)});
       if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
         v = std::min(v, d[(i - 2) * w + j - 2] + 1);
       d[i * w + j] = v;
@@ -465,8 +499,22 @@ std::string format_value(const Value& v) {
 SceneParams default_parameters(Fluid fluid) {
   SceneParams p;
   for (const auto& spec : parameter_table())
-    spec.set(p, fluid == Fluid::water ? spec.water_default : spec.air_default);
+    if (!is_phase_key(spec))
+      spec.set(p, fluid == Fluid::water ? spec.water_default : spec.air_default);
   return p;
+}
+
+bool is_phase_key(const ParamSpec& spec) {
+  return spec.section == "flow.phase";
+}
+
+FlowPhaseParams default_phase() {
+  SceneParams p;
+  p.schedule.emplace_back();
+  for (const auto& spec : parameter_table())
+    if (is_phase_key(spec))
+      spec.set(p, spec.water_default);
+  return p.schedule.back();
 }
 
 } // namespace dunes

@@ -161,6 +161,24 @@ struct Checker {
                     "give either transport.saturation_length or saturation_length_drag, not both");
     if (!(m.grains.density > m.flow.density))
       contradiction("grains.density", "grains must be denser than the fluid (flow.density)");
+    if (!p.schedule.empty()) {
+      if (given("flow.direction"))
+        contradiction("flow.direction",
+                      "the scene has a [[flow.phase]] schedule; set each phase's direction there");
+      if (given("time.duration"))
+        contradiction("time.duration",
+                      "the scene has a [[flow.phase]] schedule; each phase has its own end");
+      double previous_end = 0.0;
+      for (std::size_t k = 0; k < p.schedule.size(); ++k) {
+        const auto& phase = p.schedule[k];
+        if (phase.end == PhaseEnd::end_time) {
+          if (phase.end_time <= previous_end)
+            throw SceneError(scene.source + ": [[flow.phase]] #" + std::to_string(k + 1) +
+                             ": end_time must come after the end of the previous phase");
+          previous_end = phase.end_time;
+        }
+      }
+    }
     const auto& init = p.initial;
     const double L = m.grid.length;
     if (init.centre > L)
@@ -201,7 +219,16 @@ struct Checker {
 std::vector<std::pair<std::string, std::string>> Scene::effective() const {
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& spec : parameter_table())
-    out.emplace_back(spec.name(), format_value(spec.get(params)));
+    if (!is_phase_key(spec))
+      out.emplace_back(spec.name(), format_value(spec.get(params)));
+  for (std::size_t k = 0; k < params.schedule.size(); ++k) {
+    SceneParams one; // the phase alone, so the table's accessors see it as the last one
+    one.schedule = {params.schedule[k]};
+    for (const auto& spec : parameter_table())
+      if (is_phase_key(spec))
+        out.emplace_back("flow.phase[" + std::to_string(k + 1) + "]." + std::string(spec.key),
+                         format_value(spec.get(one)));
+  }
   return out;
 }
 
@@ -238,6 +265,45 @@ Scene parse_scene(const std::string& text, const std::string& source,
     checker.locations.emplace_back(spec.name(), w);
   };
 
+  // [[flow.phase]] tables: each a phase of the schedule, with exactly one end.
+  auto read_phases = [&](const toml::node& node, const Where& w) {
+    auto* phases = node.as_array();
+    if (!phases || !phases->is_array_of_tables())
+      fail(w, "flow.phase must be written as [[flow.phase]] tables, one per phase");
+    for (const auto& item : *phases) {
+      const auto& phase = *item.as_table();
+      const Where pw = where(source, item);
+      const std::string label =
+          "[[flow.phase]] #" + std::to_string(scene.params.schedule.size() + 1);
+      scene.params.schedule.push_back(default_phase());
+      int ends = 0;
+      for (const auto& [key, value] : phase) {
+        const Where kw = where(source, value);
+        const ParamSpec& spec = lookup("flow.phase", std::string(key.str()), kw);
+        const Value v = convert(spec, value, kw);
+        spec.set(scene.params, v);
+        auto& p = scene.params.schedule.back();
+        const std::string k(key.str());
+        if (k == "duration" || k == "end_time" || k == "duration_tc" ||
+            (k == "steady" && std::get<bool>(v))) {
+          ++ends;
+          p.end = k == "duration"      ? PhaseEnd::duration
+                  : k == "end_time"    ? PhaseEnd::end_time
+                  : k == "duration_tc" ? PhaseEnd::duration_tc
+                                       : PhaseEnd::steady;
+        }
+      }
+      const auto& p = scene.params.schedule.back();
+      if (ends != 1)
+        fail(pw,
+             label + ": give exactly one end: duration, end_time, duration_tc or steady = true");
+      if (p.end == PhaseEnd::steady && !(p.max_duration > 0.0))
+        fail(pw, label + ": a steady phase needs max_duration (s) as a guard");
+      if (p.end != PhaseEnd::steady && p.max_duration > 0.0)
+        fail(pw, label + ": max_duration only guards a phase with steady = true");
+    }
+  };
+
   for (const auto& [section_key, section_node] : table) {
     const std::string section(section_key.str());
     const Where w = where(source, section_node);
@@ -249,6 +315,10 @@ Scene parse_scene(const std::string& text, const std::string& source,
     }
     for (const auto& [key, node] : *entries) {
       const Where kw = where(source, node);
+      if (section == "flow" && key.str() == "phase") {
+        read_phases(node, kw);
+        continue;
+      }
       const ParamSpec& spec = lookup(section, std::string(key.str()), kw);
       assign(spec, convert(spec, node, kw), kw);
     }
@@ -280,6 +350,9 @@ Scene parse_scene(const std::string& text, const std::string& source,
   }
 
   checker.run();
+  for (auto& phase : scene.params.schedule)
+    if (phase.u_star < 0.0)
+      phase.u_star = scene.params.model.flow.u_star;
   return scene;
 }
 

@@ -48,7 +48,6 @@ TEST(V5, MassIsConservedToRoundOffWithBubblesAndAvalanches) {
   State s;
   s.h = bed.h;
   SimulationSettings settings;
-  settings.end_time = 40.0;
   Simulation sim(model, s, settings);
   Counter c;
   double worst = 0.0, lowest = 0.0;
@@ -61,7 +60,7 @@ TEST(V5, MassIsConservedToRoundOffWithBubblesAndAvalanches) {
     if (run.last_step().avalanche.sweeps > 0)
       ++c.avalanche_steps;
   });
-  sim.run();
+  sim.run(40.0);
   std::printf("V5: %ld steps, largest relative volume change %.3e, bubbles %zu\n",
               sim.state().steps, worst, c.most_bubbles);
   EXPECT_GT(sim.state().steps, 10000);
@@ -81,9 +80,8 @@ TEST(V5, OpenDomainAccountsForEverySandGrain) {
   State s;
   s.h = bed.h;
   SimulationSettings settings;
-  settings.end_time = 20.0;
   Simulation sim(model, s, settings);
-  sim.run();
+  sim.run(20.0);
   const auto& st = sim.state();
   const double v = sand_volume(st.h, bed.floor, model.grid().dx);
   std::printf("V5 open: in %.6e m2, out %.6e m2, stored change %.6e m2, imbalance %.3e\n",
@@ -103,9 +101,8 @@ TEST(V9, ReversedFlowOnTheMirroredHeapIsTheMirroredRun) {
     State s;
     s.h = std::move(h);
     SimulationSettings settings;
-    settings.end_time = 10.0;
     Simulation sim(model, s, settings);
-    sim.run();
+    sim.run(10.0);
     return sim.state();
   };
   const State forward = run(+1, bed.h);

@@ -39,7 +39,6 @@ TEST(V8, SteadyDuneCarriesFluxProportionalToHeightOnItsStoss) {
   State s;
   s.h = bed.h;
   SimulationSettings settings;
-  settings.end_time = 80.0; // several turnover times: the heap has become a steady dune
   Simulation sim(model, s, settings);
   double x1 = 0.0, t1 = 0.0, x2 = 0.0, t2 = 0.0;
   std::vector<double> h_before;
@@ -50,7 +49,7 @@ TEST(V8, SteadyDuneCarriesFluxProportionalToHeightOnItsStoss) {
       h_before = r.state().h;
     }
   });
-  sim.run();
+  sim.run(80.0);
   const auto& h = sim.state().h;
   x2 = crest(h, grid.dx);
   t2 = sim.state().time;

@@ -54,7 +54,11 @@ std::optional<std::string> suggest_section(std::string_view section);
 // A value as the scene file would write it (strings quoted, reals round-tripping).
 std::string format_value(const Value& v);
 
-// The defaults of every parameter for a fluid.
+// The defaults of every parameter for a fluid (with an empty schedule).
 SceneParams default_parameters(Fluid fluid);
+
+// Keys of a [[flow.phase]] table act on the last phase of SceneParams::schedule.
+bool is_phase_key(const ParamSpec& spec);
+FlowPhaseParams default_phase();
 
 } // namespace dunes

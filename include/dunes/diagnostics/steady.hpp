@@ -1,0 +1,30 @@
+#pragma once
+// When a dune has stopped changing (the plateau criterion of physics.md §8.3, made numerical).
+//
+// A series is steady at time t when, over the trailing window [t - window, t], every sample lies
+// within a relative band `tolerance` of the window's mean: max |f - mean| <= tolerance |mean|.
+// The development time is then the start of the plateau: the earliest time after which every
+// sample up to t stays in that band (so it may reach back before the window).
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace dunes {
+
+struct SteadyCriterion {
+  double window;    // s
+  double tolerance; // relative half-width of the band
+};
+
+struct Plateau {
+  double detected; // s, the first time the window criterion holds for every series
+  double start;    // s, when the last series entered its final band: the development time
+};
+
+// Looks for the first plateau shared by all `series` (each sampled at `times`, increasing),
+// considering only samples at or after `from`.
+std::optional<Plateau> find_plateau(std::span<const double> times,
+                                    std::span<const std::vector<double>> series,
+                                    const SteadyCriterion& criterion, double from);
+
+} // namespace dunes

@@ -1,0 +1,89 @@
+#pragma once
+// Follows a dune through a run: its shape, crest position (unwrapped on a ring), speed, static
+// fractions and the time scale t_c, sampled on a schedule; and per flow phase, when it became
+// steady. It reads the state and never changes it.
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "dunes/diagnostics/shape.hpp"
+#include "dunes/diagnostics/static_fraction.hpp"
+#include "dunes/diagnostics/steady.hpp"
+#include "dunes/grid.hpp"
+#include "dunes/model.hpp"
+
+namespace dunes {
+
+struct TrackerSettings {
+  double edge_height;      // m: sand thinner than this is not part of the dune
+  double steady_window_tc; // steady window, in units of t_c
+  double steady_tolerance; // relative band of the steady criterion
+  double density_ratio;    // s
+  double diameter;         // d (m)
+  double u_threshold_tc;   // u_th of t_c (m/s)
+};
+
+struct DuneSample {
+  double time = 0.0;
+  std::size_t phase = 0;
+  DuneShape shape;
+  double Z_over_L = 0.0, Lstoss_over_L = 0.0;
+  double crest_position = 0.0; // m, unwrapped
+  double displacement = 0.0;   // m since the phase began, along +x
+  double speed = 0.0;          // m/s along +x, over the trailing steady window
+  double turnover = 0.0;       // s, L / |speed|
+  double t_c = 0.0;            // s, from the current length
+  double never_eroded = 0.0;   // static fraction (1)
+  double overlap = 0.0;        // static fraction (2)
+};
+
+struct PhaseSummary {
+  std::size_t index = 0;
+  int direction = 0;
+  double u_star = 0.0;
+  double start = 0.0, end = 0.0; // s
+  bool steady = false;
+  double development_time = 0.0; // s from the phase start to the plateau start (T_dev, T_rev)
+  double detected_at = 0.0;      // s from the phase start
+  double L_eq = 0.0;             // m, the dune length at the end of the phase
+  double t_c = 0.0;              // s, with L_eq
+  DuneSample last;               // the last sample of the phase
+  DuneSample developed;          // the sample at the plateau start (the last one if none)
+};
+
+class DuneTracker {
+public:
+  DuneTracker(const Grid1D& grid, std::span<const double> floor, const TrackerSettings& s);
+
+  void begin_phase(double time, std::span<const double> h, const Flow& flow, std::size_t phase);
+  void after_step(std::span<const double> h);
+  const DuneSample& sample(double time, std::span<const double> h);
+  // Closes the phase: its steady state, development time and t_c from the final length.
+  PhaseSummary end_phase(double time);
+
+  // Whether the current phase has reached its plateau (checked against the samples so far).
+  bool steady_now();
+  std::optional<Plateau> plateau() const;
+  const std::vector<DuneSample>& samples() const { return samples_; }
+  double time_scale(double length) const; // t_c (s) of the current flow for a dune length (m)
+
+private:
+  Grid1D grid_;
+  std::vector<double> floor_;
+  TrackerSettings settings_;
+  Flow flow_;
+  int last_direction_ = 1;
+  std::size_t phase_ = 0;
+  double phase_start_ = 0.0;
+  std::vector<double> phase_initial_;
+  double initial_crest_ = 0.0; // crest of the profile the phase started from (m, ring position)
+  std::optional<NeverEroded> never_eroded_;
+  std::vector<DuneSample> samples_;
+  std::size_t phase_first_sample_ = 0;
+  double unwrapped_ = 0.0, last_raw_ = 0.0, phase_origin_ = 0.0;
+  bool have_position_ = false;
+  std::optional<Plateau> plateau_;
+  std::size_t checked_samples_ = 0; // samples seen by the last steady check
+};
+
+} // namespace dunes

@@ -1,0 +1,131 @@
+#include "dunes/diagnostics/tracker.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "dunes/diagnostics/timescale.hpp"
+
+namespace dunes {
+
+DuneTracker::DuneTracker(const Grid1D& grid, std::span<const double> floor,
+                         const TrackerSettings& s)
+    : grid_(grid), floor_(floor.begin(), floor.end()), settings_(s) {}
+
+double DuneTracker::time_scale(double length) const {
+  return time_scale_tc(length, settings_.density_ratio, settings_.diameter, flow_.u_star,
+                       settings_.u_threshold_tc);
+}
+
+void DuneTracker::begin_phase(double time, std::span<const double> h, const Flow& flow,
+                              std::size_t phase) {
+  flow_ = flow;
+  if (flow.direction != 0)
+    last_direction_ = flow.direction;
+  phase_ = phase;
+  phase_start_ = time;
+  phase_initial_.assign(h.begin(), h.end());
+  never_eroded_.emplace(h, floor_);
+  plateau_.reset();
+  const DuneShape start =
+      measure_shape(h, floor_, grid_.dx, grid_.periodic(), last_direction_, settings_.edge_height);
+  initial_crest_ = start.crest_x;
+  phase_first_sample_ = samples_.size();
+  sample(time, h);
+  phase_origin_ = samples_.back().crest_position;
+  samples_.back().displacement = 0.0;
+}
+
+void DuneTracker::after_step(std::span<const double> h) {
+  if (never_eroded_)
+    never_eroded_->update(h);
+}
+
+const DuneSample& DuneTracker::sample(double time, std::span<const double> h) {
+  DuneSample s;
+  s.time = time;
+  s.phase = phase_;
+  s.shape =
+      measure_shape(h, floor_, grid_.dx, grid_.periodic(), last_direction_, settings_.edge_height);
+  const double period = grid_.length();
+  auto wrap = [&](double d) { // into [-P/2, P/2) on a ring
+    return grid_.periodic() ? d - period * std::floor(d / period + 0.5) : d;
+  };
+  if (s.shape.found) {
+    if (!have_position_) {
+      unwrapped_ = s.shape.crest_x;
+      have_position_ = true;
+    } else {
+      unwrapped_ += wrap(s.shape.crest_x - last_raw_);
+    }
+    last_raw_ = s.shape.crest_x;
+    s.Z_over_L = s.shape.height / s.shape.length;
+    s.Lstoss_over_L = s.shape.stoss / s.shape.length;
+  }
+  s.crest_position = unwrapped_;
+  s.displacement = unwrapped_ - phase_origin_;
+  s.t_c = time_scale(s.shape.length);
+  // Speed over the trailing steady window (or the phase so far).
+  const double window = settings_.steady_window_tc * s.t_c;
+  for (std::size_t k = phase_first_sample_; k < samples_.size(); ++k) {
+    const DuneSample& old = samples_[k];
+    if (time - old.time <= window && time > old.time) {
+      s.speed = (s.crest_position - old.crest_position) / (time - old.time);
+      break;
+    }
+  }
+  s.turnover =
+      s.speed != 0.0 ? s.shape.length / std::abs(s.speed) : std::numeric_limits<double>::infinity();
+  s.never_eroded = never_eroded_ ? never_eroded_->fraction() : 1.0;
+  s.overlap = overlap_fraction(phase_initial_, h, floor_, grid_.dx,
+                               wrap(s.shape.crest_x - initial_crest_), grid_.periodic());
+  samples_.push_back(s);
+  return samples_.back();
+}
+
+std::optional<Plateau> DuneTracker::plateau() const {
+  std::vector<double> times;
+  std::vector<std::vector<double>> series(2);
+  for (std::size_t k = phase_first_sample_; k < samples_.size(); ++k) {
+    times.push_back(samples_[k].time);
+    series[0].push_back(samples_[k].Z_over_L);
+    series[1].push_back(samples_[k].Lstoss_over_L);
+  }
+  if (times.empty() || !std::isfinite(samples_.back().t_c))
+    return std::nullopt;
+  const SteadyCriterion c{settings_.steady_window_tc * samples_.back().t_c,
+                          settings_.steady_tolerance};
+  return find_plateau(times, series, c, phase_start_);
+}
+
+bool DuneTracker::steady_now() {
+  if (!plateau_ && samples_.size() != checked_samples_) { // only new samples can change it
+    checked_samples_ = samples_.size();
+    plateau_ = plateau();
+  }
+  return plateau_.has_value();
+}
+
+PhaseSummary DuneTracker::end_phase(double time) {
+  PhaseSummary p;
+  p.index = phase_;
+  p.direction = flow_.direction;
+  p.u_star = flow_.u_star;
+  p.start = phase_start_;
+  p.end = time;
+  p.last = samples_.back();
+  p.developed = p.last;
+  const auto found = plateau_ ? plateau_ : plateau();
+  p.steady = found.has_value();
+  if (found) {
+    p.development_time = found->start - phase_start_;
+    p.detected_at = found->detected - phase_start_;
+    for (std::size_t k = phase_first_sample_; k < samples_.size(); ++k)
+      if (samples_[k].time == found->start)
+        p.developed = samples_[k];
+  }
+  p.L_eq = p.last.shape.length;
+  p.t_c = time_scale(p.L_eq);
+  return p;
+}
+
+} // namespace dunes
