@@ -18,7 +18,7 @@ InitialBed initial_bed(const Scene& scene) {
   const Grid1D grid(p.model.grid.nx, p.model.grid.length, p.model.grid.boundary);
   InitialBed bed = make_initial_bed(grid, p.initial, p.model.grains);
   if (p.initial.shape == InitialShape::file)
-    bed.h = read_profile(p.initial.file, p.initial.time_index, grid).h;
+    bed.h = read_profile(p.initial.file, p.initial.time_index, grid, p.initial.phase).h;
   return bed;
 }
 

@@ -54,8 +54,10 @@ void Simulation::run(double duration) {
 }
 
 void Simulation::run() {
-  for (auto& s : on_time_)
-    s.next = state_.time;
+  for (auto& s : on_time_) {
+    s.origin = s.next = state_.time;
+    s.count = 0;
+  }
   for (phase_ = 0; phase_ < phases_.size() && !stop_requested_; ++phase_) {
     const Phase& p = phases_[phase_];
     model_.set_flow(p.flow);
@@ -82,7 +84,7 @@ void Simulation::run_phase() {
         s.f(*this);
         s.last = state_.time;
         while (s.next <= state_.time + slack)
-          s.next += s.interval;
+          s.next = s.origin + static_cast<double>(++s.count) * s.interval;
       }
     }
   };

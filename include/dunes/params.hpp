@@ -86,6 +86,7 @@ struct InitialParams {
   double wavelength = 0.1;     // sinusoid wavelength (m), must divide a periodic domain
   std::string file;            // netCDF profile to start from
   long time_index = -1;        // record of that file (-1 = last)
+  long phase = 0;              // or: the last record of this phase of that file (from 1)
 };
 
 enum class PhaseEnd { duration, end_time, duration_tc, steady };

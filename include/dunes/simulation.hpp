@@ -76,6 +76,8 @@ private:
     double interval;
     double next;
     Callback f;
+    double origin = 0.0; // next = origin + count * interval, free of accumulated round-off
+    long count = 0;
     double last = -std::numeric_limits<double>::infinity(); // time of the last call
   };
   void run_phase();

@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
   try {
     const dunes::Scene scene = dunes::load_scene(scene_path, overrides);
     if (*check) {
+      dunes::initial_bed(scene); // reads (and checks) an initial profile file
       std::cout << dunes::describe_scene(scene);
       return 0;
     }

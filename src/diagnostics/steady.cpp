@@ -7,15 +7,11 @@ namespace dunes {
 
 namespace {
 
-// Mean of f over samples [first, last] and whether all lie in its band.
+// Whether samples [first, last] of f all lie within tol (relative) of `reference`.
 bool in_band(const std::vector<double>& f, std::size_t first, std::size_t last, double tol,
-             double& mean) {
-  mean = 0.0;
+             double reference) {
   for (std::size_t i = first; i <= last; ++i)
-    mean += f[i];
-  mean /= static_cast<double>(last - first + 1);
-  for (std::size_t i = first; i <= last; ++i)
-    if (!(std::abs(f[i] - mean) <= tol * std::abs(mean)))
+    if (!(std::abs(f[i] - reference) <= tol * std::abs(reference)))
       return false;
   return true;
 }
@@ -35,10 +31,18 @@ std::optional<Plateau> find_plateau(std::span<const double> times,
       ++first;
     if (times[last] - from < c.window || last - first < 2)
       continue; // the window must be covered by samples of this phase
+    // The reference value: the mean over the newest quarter of the window, the best estimate
+    // of where the series settles (a mean over the whole window would lag a relaxation).
+    std::size_t recent = last;
+    while (recent > first && times[last] - times[recent - 1] <= 0.25 * c.window)
+      --recent;
     bool steady = true;
     std::vector<double> means;
     for (const auto& f : series) {
       double mean = 0.0;
+      for (std::size_t i = recent; i <= last; ++i)
+        mean += f[i];
+      mean /= static_cast<double>(last - recent + 1);
       steady = steady && in_band(f, first, last, c.tolerance, mean);
       means.push_back(mean);
     }

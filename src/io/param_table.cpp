@@ -288,6 +288,9 @@ std::vector<ParamSpec> build_table() {
     integer("initial", "time_index", "1", -1, -1, closed(-1, 1e15),
             "record of that file to start from (-1: the last)", "",
             [](Scene& p) -> long& { return p.initial.time_index; }),
+    integer("initial", "phase", "1", 0, 0, closed(0, 1e6),
+            "start from the last record of this flow phase of that file (0: use time_index)", "",
+            [](Scene& p) -> long& { return p.initial.phase; }),
     // [[flow.phase]]: one table per phase of a schedule; each sets exactly one end.
     integer("flow.phase", "direction", "1", 1, 1, closed(-1, 1),
             "flow direction of the phase: +1, -1 or 0 (stopped)", "§2.1",

@@ -8,7 +8,8 @@
 
 namespace dunes {
 
-ReadProfile read_profile(const std::string& path, long time_index, const Grid1D& grid) {
+ReadProfile read_profile(const std::string& path, long time_index, const Grid1D& grid,
+                         long phase) {
   auto fail = [&](const std::string& why) -> SceneError {
     return SceneError(path + ": initial.file: " + why);
   };
@@ -39,7 +40,20 @@ ReadProfile read_profile(const std::string& path, long time_index, const Grid1D&
     const std::size_t records = shape[0];
     if (records == 0)
       throw fail("has no records");
-    const long index = time_index < 0 ? static_cast<long>(records) - 1 : time_index;
+    long index = time_index < 0 ? static_cast<long>(records) - 1 : time_index;
+    if (phase > 0) {
+      if (!file.has_variable("phase"))
+        throw fail("initial.phase needs a 'phase' variable (a dunes output)");
+      std::vector<double> phases(records);
+      const std::array<std::size_t, 1> all{records};
+      file.read(file.variable("phase"), s0, all, phases.data());
+      index = -1;
+      for (std::size_t r = 0; r < records; ++r)
+        if (phases[r] == static_cast<double>(phase))
+          index = static_cast<long>(r);
+      if (index < 0)
+        throw fail("has no record of phase " + std::to_string(phase) + " (initial.phase)");
+    }
     if (index >= static_cast<long>(records))
       throw fail("initial.time_index = " + std::to_string(time_index) + " but the file has " +
                  std::to_string(records) + " records");

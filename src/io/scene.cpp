@@ -209,6 +209,8 @@ struct Checker {
     }
     if (init.shape == InitialShape::file && init.file.empty())
       contradiction("initial.shape", "shape = \"file\" needs initial.file");
+    if (given("initial.phase") && given("initial.time_index"))
+      contradiction("initial.phase", "give either initial.phase or initial.time_index, not both");
     if (init.shape != InitialShape::file && given("initial.file"))
       contradiction("initial.file", "is only read with initial.shape = \"file\"");
   }

@@ -2,7 +2,8 @@
 // When a dune has stopped changing (the plateau criterion of physics.md §8.3, made numerical).
 //
 // A series is steady at time t when, over the trailing window [t - window, t], every sample lies
-// within a relative band `tolerance` of the window's mean: max |f - mean| <= tolerance |mean|.
+// within a relative band `tolerance` of its settled value f_s, the mean over the newest quarter
+// of the window: max |f - f_s| <= tolerance |f_s|.
 // The development time is then the start of the plateau: the earliest time after which every
 // sample up to t stays in that band (so it may reach back before the window).
 #include <optional>

@@ -13,8 +13,10 @@ struct ReadProfile {
   double time = 0.0; // s, time of the record read (0 without a time axis)
 };
 
-// Reads record `time_index` (-1: the last) of h from `path` and checks that its grid matches:
-// the same number of cells and the same spacing. Errors name the file and initial.file.
-ReadProfile read_profile(const std::string& path, long time_index, const Grid1D& grid);
+// Reads record `time_index` (-1: the last) of h from `path`, or with phase > 0 the last record of
+// that flow phase (the `phase` series of a dunes output), and checks that its grid matches: the
+// same number of cells and the same spacing. Errors name the file and initial.file.
+ReadProfile read_profile(const std::string& path, long time_index, const Grid1D& grid,
+                         long phase = 0);
 
 } // namespace dunes

@@ -1,0 +1,105 @@
+// The plateau criterion on synthetic series: a step, an exponential relaxation, a noisy plateau,
+// and how the development time moves with the criterion's window and tolerance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "dunes/diagnostics/steady.hpp"
+
+using namespace dunes;
+
+namespace {
+struct Series {
+  std::vector<double> t;
+  std::vector<std::vector<double>> f;
+};
+Series sample(double end, double dt, auto fn) {
+  Series s;
+  s.f.resize(1);
+  for (double t = 0.0; t <= end + 1e-12; t += dt) {
+    s.t.push_back(t);
+    s.f[0].push_back(fn(t));
+  }
+  return s;
+}
+} // namespace
+
+TEST(Steady, StepIsSteadyFromTheStep) {
+  // Falling until t = 30, then a step onto a plateau.
+  const auto s = sample(100.0, 0.5, [](double t) { return t < 30.0 ? 0.3 - 0.003 * t : 0.12; });
+  const auto p = find_plateau(s.t, s.f, {10.0, 0.01}, 0.0);
+  ASSERT_TRUE(p);
+  EXPECT_DOUBLE_EQ(p->start, 30.0);
+  EXPECT_DOUBLE_EQ(p->detected, 40.0);
+  // An unchanging series is steady from the start.
+  const auto flat = sample(50.0, 0.5, [](double) { return 0.2; });
+  const auto q = find_plateau(flat.t, flat.f, {10.0, 0.01}, 0.0);
+  ASSERT_TRUE(q);
+  EXPECT_DOUBLE_EQ(q->start, 0.0);
+}
+
+TEST(Steady, RampIntoAPlateauEntersWithinTheTolerance) {
+  // 0.3 - 0.003 t down to 0.12 at t = 60: within 1 % (0.0012) of 0.12 from t = 59.6.
+  const auto s = sample(200.0, 0.1, [](double t) { return std::max(0.12, 0.3 - 0.003 * t); });
+  const auto p = find_plateau(s.t, s.f, {10.0, 0.01}, 0.0);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->start, 59.6, 0.11);
+}
+
+TEST(Steady, ExponentialRelaxationEntersItsBandWhereExpected) {
+  // f = 1 + a exp(-t/tau): within tol of ~1 from t = tau ln(a/tol).
+  const double a = 0.5, tau = 10.0;
+  const auto s = sample(300.0, 0.1, [&](double t) { return 1.0 + a * std::exp(-t / tau); });
+  std::printf("T_dev of 1 + 0.5 exp(-t/10) against window and tolerance:\n");
+  for (double tol : {0.005, 0.01, 0.02, 0.05}) {
+    for (double window : {10.0, 20.0, 40.0}) {
+      const auto p = find_plateau(s.t, s.f, {window, tol}, 0.0);
+      ASSERT_TRUE(p);
+      std::printf("  tol %.3f window %4.0f: T_dev = %6.2f (tau ln(a/tol) = %6.2f), detected %6.2f\n",
+                  tol, window, p->start, tau * std::log(a / tol), p->detected);
+      // The settled value f_s (mean of the newest quarter window) still lies above the asymptote
+      // at detection, so the entry is where f = f_s (1 + tol): slightly before tau ln(a/tol),
+      // the closer the longer the window. f_s is taken at the middle of that quarter.
+      const double f_s = 1.0 + a * std::exp(-(p->detected - window / 8.0) / tau);
+      const double entry = tau * std::log(a / (f_s * (1.0 + tol) - 1.0));
+      EXPECT_NEAR(p->start, entry, 0.3);
+      EXPECT_LE(p->start, tau * std::log(a / tol) + 0.1);
+    }
+  }
+}
+
+TEST(Steady, NoisyPlateauIsFoundOnlyWhenTheNoiseFitsTheBand) {
+  unsigned seed = 7;
+  auto noise = [&] {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<double>(seed >> 8) / 16777216.0 - 0.5; // uniform in [-0.5, 0.5)
+  };
+  // 0.12 +- 0.4 % noise after a ramp that ends at t = 20.
+  std::vector<double> t, f;
+  for (int k = 0; k <= 1000; ++k) {
+    t.push_back(0.1 * k);
+    f.push_back((t.back() < 20.0 ? 0.2 - 0.004 * t.back() : 0.12) * (1.0 + 0.008 * noise()));
+  }
+  const std::vector<std::vector<double>> series{f};
+  const auto found = find_plateau(t, series, {10.0, 0.01}, 0.0);
+  ASSERT_TRUE(found);
+  EXPECT_NEAR(found->start, 20.0, 0.5);
+  EXPECT_FALSE(find_plateau(t, series, {10.0, 0.002}, 0.0)); // tighter than the noise
+}
+
+TEST(Steady, AllSeriesMustBeSteadyAndOnlyThePhaseCounts) {
+  Series s = sample(100.0, 1.0, [](double t) { return t < 20.0 ? 2.0 : 1.0; });
+  s.f.emplace_back();
+  for (double t : s.t)
+    s.f[1].push_back(t < 50.0 ? 3.0 + t : 53.0);
+  const auto p = find_plateau(s.t, s.f, {10.0, 0.01}, 0.0);
+  ASSERT_TRUE(p);
+  EXPECT_DOUBLE_EQ(p->start, 50.0);
+  // From t = 60 on only: the plateau can't start before the phase.
+  const auto later = find_plateau(s.t, s.f, {10.0, 0.01}, 60.0);
+  ASSERT_TRUE(later);
+  EXPECT_DOUBLE_EQ(later->start, 60.0);
+  EXPECT_DOUBLE_EQ(later->detected, 70.0);
+}
