@@ -12,6 +12,7 @@ option(DUNES_BUILD_BENCH "Build the benchmarks" ON)
 
 # Every dependency is a Debian package (see scripts/setup).
 find_package(Eigen3 REQUIRED)
+find_package(SUNDIALS REQUIRED) # ARKODE, for the adaptive integrators (SUNDIALS::arkode_shared)
 find_package(netCDF REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)

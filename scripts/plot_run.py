@@ -1,34 +1,29 @@
 #!/usr/bin/python3
-"""Plot a dunes run: bed-profile snapshots per flow phase and time series.
+"""Plot a dunes run as the reference study does (dunes under flow reversal in a water flume).
 
-Usage:
-    /usr/bin/python3 scripts/plot_run.py OUT.nc [--out PREFIX]
+Usage: /usr/bin/python3 scripts/plot_run.py OUT.nc [--out PREFIX]
 
-Reads the netCDF output of `dunes run` (variables h, h_floor, flow_direction,
-sand_volume, ... over dims time, x, x_face) and writes PNG figures:
+Reads the netCDF output of `dunes run` (h, h_floor, flow_direction, sand_volume over time, x;
+optionally the diagnostics phase, t_over_tc, Z_over_L, Lstoss_over_L, crest_position, ... and
+the global attributes phase{k}_*) and writes, each only if its inputs are there:
 
-  PREFIX_profiles.png  side view of h - h_floor (mm) against x (m). Records are
-                       split into flow phases where flow_direction changes (one
-                       panel per phase, at most 4). Each panel shows ~7 evenly
-                       spaced snapshots coloured by time; the first snapshot of a
-                       phase is the last record of the previous one (its initial
-                       bed). x is zoomed to the sand (h - h_floor > 0.5 mm, padded
-                       by 10%); on a periodic domain a dune crossing x = 0 is
-                       shown contiguous, with x unwrapped (values < 0 or > L) and
-                       the boundary x = 0 = L drawn as a dotted line. Panels share
-                       the x axis unless the sand covers far more ground over the
-                       whole run than in any one phase.
-  PREFIX_series.png    crest height, Z/L and L_stoss/L, dune and stoss length,
-                       crest position and displacement (each if present), and
-                       the relative sand volume change (V - V0)/V0 against t/t_c
-                       (if t_over_tc exists) or t in s; dashed lines mark phase
-                       changes.
-  PREFIX_overlap.png   static_fraction_overlap (and static_fraction_never_eroded)
-                       against time, only if static_fraction_overlap exists.
+  PREFIX_profiles.png  h - h_floor (mm) against x (m), a panel per flow phase (at most 4): ~7
+      snapshots coloured by t/t_c since the phase began (t - t_start in s without t_over_tc),
+      the first being the last record of the previous phase. With a known development time T
+      (phase{k}_development_time) they span [start, min(end, start + 1.5 T)] (and at least the
+      record after T), the one nearest T drawn thick black; else the whole phase. If the crest
+      moves more than a dune length over the span, the frame moves with the crest,
+      x - X(t) + X(0). x is zoomed to the sand; a ring is unwrapped, x = 0 = L dotted.
+  PREFIX_overlap.png   per moving phase with a known T: its initial profile shifted so that its
+      crest lies on that of the developed profile (the record nearest start + T), the developed
+      profile, their overlap min(both) shaded, and the static fractions (overlap, never eroded).
+  PREFIX_series.png    Z/L, L_stoss/L and X (crest displacement since the phase start, over
+      L_eq when known) against t/t_c, a curve per moving phase, each from 0; dashed: T/t_c.
+      Below, a table of phase, direction, T/t_c, L_eq and Z/L.
 
-PREFIX defaults to OUT without its .nc suffix. The names of the files written are
-printed on stdout. Errors (missing file, not a dunes output) go to stderr with
-exit status 2. Needs only Debian's python3-numpy, -xarray, -netcdf4, -matplotlib.
+PREFIX defaults to OUT without .nc. The files written are printed on stdout, skipped ones
+noted on stderr. Errors (missing file, not a dunes output) go to stderr with exit status 2.
+Needs Debian's python3-numpy, -xarray, -netcdf4, -matplotlib only.
 """
 import argparse
 import os
@@ -41,13 +36,17 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
 REQUIRED = ("x", "time", "h", "h_floor", "flow_direction", "sand_volume")
-MAX_PANELS, N_SNAPSHOTS, SAND_MM = 4, 7, 0.5
+MAX_PANELS, N_SNAPSHOTS, SAND_MM, SPAN_T = 4, 7, 0.5, 1.5
 CMAP = matplotlib.colors.ListedColormap(plt.cm.viridis(np.linspace(0.0, 0.9, 256)))
-PHASE_NAMES = {1: "flow +x", -1: "flow -x", 0: "stopped"}
+DIRECTIONS = {1: "flow +x", -1: "flow -x", 0: "stopped"}
 
 
 class PlotError(Exception):
     """A problem with the input that is reported to the user (exit status 2)."""
+
+
+def note(msg):  # a skipped figure or a remark, on stderr
+    print(f"plot_run: {msg}", file=sys.stderr)
 
 
 def load(path):
@@ -79,25 +78,73 @@ def domain(ds):
     return length, periodic
 
 
-def phases(direction):
-    """List of (direction, record indices) for each run of equal flow_direction."""
-    cuts = np.flatnonzero(np.diff(direction) != 0) + 1
-    return [(direction[idx[0]], idx) for idx in np.split(np.arange(len(direction)), cuts)]
+def var(ds, name):
+    return ds[name].values.astype(float) if name in ds.variables else None
 
 
-def phase_name(d):
-    return PHASE_NAMES.get(int(d), f"flow_direction = {d:g}") if np.isfinite(d) else "direction unknown"
+def attr(ds, k, key):
+    """Global attribute phase{k}_{key} as a float (NaN when absent or not a number)."""
+    try:
+        return float(ds.attrs[f"phase{k}_{key}"])
+    except (KeyError, TypeError, ValueError):
+        return np.nan
+
+
+def phases(ds, t):
+    """One dict per flow phase: its records (recs[0] = the record at its start), times, labels."""
+    tag = var(ds, "phase")
+    flow = ds.flow_direction.values.astype(float)
+    key = tag if tag is not None else flow
+    cuts = np.flatnonzero(np.diff(key) != 0) + 1
+    ttc, tcv, out, moving = var(ds, "t_over_tc"), var(ds, "t_c"), [], 0
+    for n, idx in enumerate(np.split(np.arange(len(t)), cuts), 1):
+        k = int(tag[idx[0]]) if tag is not None and np.isfinite(tag[idx[0]]) else n
+        recs = np.r_[idx[0] - 1, idx] if idx[0] > 0 else idx
+        a = {q: attr(ds, k, q) for q in ("direction", "start", "end", "development_time", "L_eq",
+                                         "t_c", "Z_over_L", "static_fraction_overlap",
+                                         "static_fraction_never_eroded")}
+        d = float(np.nan_to_num(a["direction"] if np.isfinite(a["direction"]) else flow[idx[-1]]))
+        t0 = a["start"] if np.isfinite(a["start"]) else t[recs[0]]
+        t1 = a["end"] if np.isfinite(a["end"]) else t[idx[-1]]
+        tc = a["t_c"] if np.isfinite(a["t_c"]) or tcv is None else tcv[idx[-1]]
+        if ttc is not None:
+            tau = np.r_[0.0, ttc[idx]] if len(recs) > len(idx) else ttc[idx]
+        else:
+            tau = (t[recs] - t0) / tc if np.isfinite(tc) else None
+        kind = ("reversal" if moving == -d else "development") if d else ""
+        moving, flow_name = d if d else moving, DIRECTIONS.get(int(d), f"direction {d:g}")
+        out.append(dict(k=k, d=d, recs=recs, t0=t0, t1=t1, tau=tau, T=a["development_time"], tc=tc,
+                        a=a, kind=kind, flow=flow_name, sym="T_rev" if kind == "reversal" else "T_dev",
+                        name=f"phase {k}: {flow_name}" + (f" ({kind})" if d else "")))
+    return out
+
+
+def dev_record(ph, t):
+    """The record of the phase nearest start + T (None if T is unknown)."""
+    if not np.isfinite(ph["T"]):
+        return None
+    return ph["recs"][np.argmin(np.abs(t[ph["recs"]] - ph["t0"] - ph["T"]))]
+
+
+def snapshots(ph, t):
+    """Up to N_SNAPSHOTS records spread over the phase's transient, and its development record."""
+    recs, dev = ph["recs"], dev_record(ph, t)
+    if dev is not None:
+        end = min(ph["t1"], ph["t0"] + SPAN_T * ph["T"])
+        last = max(np.searchsorted(t[recs], end, side="right"), np.flatnonzero(recs == dev)[0] + 2)
+        recs = recs[:last]
+    targets = np.linspace(t[recs[0]], t[recs[-1]], min(N_SNAPSHOTS, len(recs)))
+    pick = {recs[np.argmin(np.abs(t[recs] - s))] for s in targets}
+    return np.array(sorted(pick | ({dev} if dev is not None else set()))), dev
 
 
 def window(mask, periodic):
     """Cell indices (possibly < 0 or >= n on a ring) spanning the True cells, padded by 10%."""
-    n = len(mask)
-    occ = np.flatnonzero(mask)
+    n, occ = len(mask), np.flatnonzero(mask)
     if occ.size == 0:
         return np.arange(n)
     if periodic:  # the occupied arc is the complement of the largest empty gap
-        gaps = np.diff(np.r_[occ, occ[0] + n])
-        k = np.argmax(gaps)
+        k = np.argmax(np.diff(np.r_[occ, occ[0] + n]))
         start, stop = occ[(k + 1) % occ.size], occ[k]
         stop += n if stop < start else 0
     else:
@@ -113,99 +160,158 @@ def window(mask, periodic):
     return np.arange(lo, hi + 1)
 
 
-def snapshots(idx):
-    """Up to N_SNAPSHOTS evenly spaced entries of idx (always the first and last)."""
-    return idx[np.unique(np.linspace(0, len(idx) - 1, min(N_SNAPSHOTS, len(idx))).round().astype(int))]
+def shifted(x, y, shift, length, periodic):
+    """y(x) moved by `shift` (m) downstream: y(x - shift), wrapped on a ring."""
+    if periodic:
+        return np.interp(x - shift, x, y, period=length)
+    return np.interp(x - shift, x, y, left=0.0, right=0.0)
 
 
-def plot_profiles(ds, t, tc, path):
-    """Profile snapshots, one panel per flow phase."""
-    x, sand = ds.x.values, (ds.h - ds.h_floor).values * 1e3  # mm
-    n, (length, periodic) = len(x), domain(ds)
-    plist = phases(ds.flow_direction.values)
-    if len(plist) > MAX_PANELS:
-        print(f"plot_run: {len(plist)} flow phases, showing the first {MAX_PANELS}", file=sys.stderr)
-        plist = plist[:MAX_PANELS]
-    shown = [snapshots(np.r_[idx[0] - 1, idx] if idx[0] > 0 else idx) for _, idx in plist]
-    wins = [window((sand[s] > SAND_MM).any(axis=0), periodic) for s in shown]
-    union = window((sand[np.concatenate(shown)] > SAND_MM).any(axis=0), periodic)
-    share = len(union) <= 2 * max(len(w) for w in wins)
-    if share:
-        wins = [union] * len(wins)
-    fig, axes = plt.subplots(len(plist), 1, figsize=(9, 1.2 + 2.4 * len(plist)), sharex=share,
-                             squeeze=False, layout="constrained")
-    norm = matplotlib.colors.Normalize(t[0], t[-1] if t[-1] > t[0] else t[0] + 1)
-    for k, (ax, (d, idx), snaps, win) in enumerate(zip(axes[:, 0], plist, shown, wins)):
-        xw = x[win % n] + length * np.floor_divide(win, n)
-        for i in snaps:
-            ax.plot(xw, sand[i, win % n], color=CMAP(norm(t[i])), lw=1.3)
-        bounds = [b for b in (0.0, length) if xw[0] < b < xw[-1]]  # periodic boundary in view
-        for b in bounds:
+def draw_profiles(ax, x, win, length, ys, styles, xlabel="x (m)"):
+    """Plot profiles ys (full grid) over the window `win`; return the x values used."""
+    n = len(x)
+    xw = x[win % n] + length * np.floor_divide(win, n)
+    for y, style in zip(ys, styles):
+        ax.plot(xw, y[win % n], **style)
+    for b in (0.0, length):
+        if xw[0] < b < xw[-1]:  # periodic boundary in view
             ax.axvline(b, color="0.6", ls=":", lw=1)
-        if not share or k == len(plist) - 1:
-            ax.set_xlabel("x (m)" + (f"; periodic, unwrapped across x = 0 = L = {length:g} m (dotted)"
-                                     if bounds else ""))
-        ax.set_xlim(xw[0], xw[-1])
-        ax.set_ylim(0, 1.1 * max(sand[snaps][:, win % n].max(), SAND_MM))
-        span = f"t = {t[idx[0]]:.4g} to {t[idx[-1]]:.4g} s"
-        if tc is not None:
-            span += f"  (t/t_c = {tc[idx[0]]:.3g} to {tc[idx[-1]]:.3g})"
-        ax.set_title(f"{phase_name(d)}: {span}", fontsize=10, loc="left")
-        ax.set_ylabel("h - h_floor (mm)")
-        ax.grid(alpha=0.3)
-    fig.suptitle(ds.attrs.get("title", os.path.basename(path)), fontsize=10)
-    cbar = fig.colorbar(matplotlib.cm.ScalarMappable(norm, CMAP), ax=axes[:, 0], pad=0.02, aspect=30)
-    cbar.set_label("t (s)")
-    if tc is not None and np.all(np.diff(tc) > 0):
-        to_tc, from_tc = (lambda s: np.interp(s, t, tc)), (lambda r: np.interp(r, tc, t))
-        sec = cbar.ax.secondary_yaxis("left", functions=(to_tc, from_tc))
-        sec.set_ylabel("t / t_c")
+    ring = f"; ring unwrapped at x = 0 = L = {length:g} m (dotted)" if xw[0] < 0 or xw[-1] > length else ""
+    ax.set(xlim=(xw[0], xw[-1]), xlabel=xlabel + ring, ylabel="h - h_floor (mm)")
+    ax.grid(alpha=0.3)
+    return xw
+
+
+def plot_profiles(ds, t, plist, title):
+    """Profile snapshots through each phase's transient, one panel per phase."""
+    x, sand = ds.x.values, (ds.h - ds.h_floor).values * 1e3  # mm
+    (length, periodic), crest, dune_len = domain(ds), var(ds, "crest_position"), var(ds, "dune_length")
+    if len(plist) > MAX_PANELS:
+        note(f"{len(plist)} flow phases, showing the first {MAX_PANELS}")
+        plist = plist[:MAX_PANELS]
+    use_tc = all(ph["tau"] is not None for ph in plist)
+    panels = []
+    for ph in plist:
+        snaps, dev = snapshots(ph, t)
+        when = (ph["tau"] if use_tc else t[ph["recs"]] - ph["t0"])[np.searchsorted(ph["recs"], snaps)]
+        moves = np.zeros(len(snaps))
+        if crest is not None:
+            size = ph["a"]["L_eq"] if dune_len is None else dune_len[snaps[-1]]
+            if abs(crest[snaps[-1]] - crest[snaps[0]]) > size:
+                moves = crest[snaps] - crest[snaps[0]]
+        profiles = [shifted(x, sand[i], -m, length, periodic) for i, m in zip(snaps, moves)]
+        panels.append((ph, snaps, dev, when, moves.any(), profiles))
+    wins = [window((np.array(p[5]) > SAND_MM).any(axis=0), periodic) for p in panels]
+    union = window((np.vstack([np.array(p[5]) for p in panels]) > SAND_MM).any(axis=0), periodic)
+    share = len(union) <= 2 * max(map(len, wins)) and len({p[4] for p in panels}) == 1
+    wins = [union] * len(wins) if share else wins
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 1.2 + 2.4 * len(panels)), sharex=share,
+                             squeeze=False, layout="constrained")
+    vmax = max(p[3].max() for p in panels)
+    norm = matplotlib.colors.Normalize(0.0, vmax if vmax > 0 else 1.0)
+    symbol, fmt = ("t/t_c", ".3f") if use_tc else ("t - t_start (s)", ".3g")
+    for k, (ax, (ph, snaps, dev, when, moving, profiles), win) in enumerate(zip(axes[:, 0], panels, wins)):
+        styles = [dict(color="k", lw=2.4, zorder=3, label=f"{ph['sym']}: {w:{fmt}}") if i == dev else
+                  dict(color=CMAP(norm(w)), lw=1.3, label=f"{w:{fmt}}") for i, w in zip(snaps, when)]
+        draw_profiles(ax, x, win, length, profiles, styles,
+                      "x - X(t) + X(0) (m), frame moving with the crest X" if moving else "x (m)")
+        if share and k < len(panels) - 1:
+            ax.set_xlabel("")
+        ax.set_ylim(0, 1.1 * max(max(p[win % len(x)].max() for p in profiles), SAND_MM))
+        span = f"t = {ph['t0']:.4g} to {ph['t1']:.4g} s"
+        if np.isfinite(ph["T"]):
+            span += f", {ph['sym']} = {ph['T']:.3g} s, shown to {t[snaps[-1]]:.4g} s"
+        ax.set_title(f"{ph['name']}; {span}", fontsize=9, loc="left")
+        ax.legend(title=symbol, fontsize=7, title_fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
+    fig.suptitle(title, fontsize=10)
     return fig
 
 
-def series_axes(ds, t, tc, panels, title):
-    """Stack one axis per panel against time; mark phase changes; return the figure."""
-    tx = tc if tc is not None else t
-    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 0.8 + 1.9 * len(panels)), sharex=True, squeeze=False)
-    for ax, (ylabel, lines) in zip(axes[:, 0], panels):
-        for label, y in lines:
-            ax.plot(tx, y, marker="." if len(t) < 60 else None, label=label)
-        for _, idx in phases(ds.flow_direction.values)[1:]:
-            ax.axvline(tx[idx[0]], color="k", ls="--", lw=0.8)
-        ax.set_ylabel(ylabel)
+def plot_overlap(ds, t, plist, title):
+    """Initial (crest-aligned) and developed profiles with their overlap, per moving phase."""
+    chosen = [(ph, dev_record(ph, t)) for ph in plist if ph["d"] and dev_record(ph, t) is not None]
+    if not chosen:
+        note("no moving phase with a known development time: no overlap figure")
+        return None
+    x, sand = ds.x.values, (ds.h - ds.h_floor).values * 1e3
+    (length, periodic), crest = domain(ds), var(ds, "crest_position")
+    never = var(ds, "static_fraction_never_eroded")
+    fig, axes = plt.subplots(len(chosen), 1, figsize=(8, 0.8 + 2.6 * len(chosen)), squeeze=False,
+                             layout="constrained")
+    for ax, (ph, dev) in zip(axes[:, 0], chosen):
+        i0 = ph["recs"][0]
+        move = crest[dev] - crest[i0] if crest is not None else (
+            (np.argmax(sand[dev]) - np.argmax(sand[i0])) * (x[1] - x[0]))
+        if periodic:
+            move = (move + length / 2) % length - length / 2
+        init, now = shifted(x, sand[i0], move, length, periodic), sand[dev]
+        both = np.minimum(init, now)
+        computed = both.sum() / sand[i0].sum() if sand[i0].sum() > 0 else np.nan
+        ovl, nev = ph["a"]["static_fraction_overlap"], ph["a"]["static_fraction_never_eroded"]
+        if np.isfinite(ovl) and abs(ovl - computed) > 0.02:
+            note(f"phase {ph['k']}: overlap {ovl:.3f} in the file, {computed:.3f} recomputed here")
+        ovl = ovl if np.isfinite(ovl) else computed
+        nev = nev if np.isfinite(nev) else (never[dev] if never is not None else np.nan)
+        win = window((init > SAND_MM) | (now > SAND_MM), periodic)
+        xw = draw_profiles(ax, x, win, length, [init, now], [
+            dict(color="C0", ls="--", lw=1.5, label=f"initial (t = {t[i0]:.4g} s), crest-aligned"),
+            dict(color="k", lw=1.8, label=f"developed (t = {t[dev]:.4g} s)")])
+        ax.fill_between(xw, both[win % len(x)], color="C1", alpha=0.35, lw=0, label="overlap (static)")
+        text = f"overlap: {ovl:.2f}" + (f"\nnever eroded: {max(nev, 0.0):.2f}" if np.isfinite(nev) else "")
+        ax.text(0.02, 0.95, text, transform=ax.transAxes, va="top", fontsize=9,
+                bbox=dict(fc="w", ec="0.7", alpha=0.9))
+        ax.set_ylim(0, 1.15 * max(init.max(), now.max(), SAND_MM))
+        ax.set_title(f"{ph['kind']}: static (overlap) = {ovl:.2f}    [phase {ph['k']}, {ph['flow']}, "
+                     f"{ph['sym']} = {ph['T']:.3g} s]", fontsize=9, loc="left")
+        ax.legend(fontsize=7, loc="upper right")
+    fig.suptitle(title, fontsize=10)
+    return fig
+
+
+def plot_series(ds, t, plist, title):
+    """Z/L, L_stoss/L and crest displacement against t/t_c, one curve per moving phase."""
+    moving = [ph for ph in plist if ph["d"]]
+    crest, disp = var(ds, "crest_position"), var(ds, "displacement")
+    scale = all(np.isfinite(ph["a"]["L_eq"]) for ph in moving)
+    panels = [(lab, y) for lab, y in (("Z / L", var(ds, "Z_over_L")), ("L_stoss / L", var(ds, "Lstoss_over_L")),
+              ("X / L_eq" if scale else "X (m)", crest if crest is not None else disp)) if y is not None]
+    if not panels or not moving:
+        note("no shape diagnostics or no moving phase: no series figure")
+        return None
+    use_tc = all(ph["tau"] is not None for ph in moving)
+    fig = plt.figure(figsize=(8, 1.6 + 2.1 * len(panels)), layout="constrained")
+    axes = fig.subplots(len(panels) + 1, 1, squeeze=False, height_ratios=[3] * len(panels) + [1.1])
+    for ax in axes[1:-1, 0]:
+        ax.sharex(axes[0, 0])
+    for j, (ax, (lab, y)) in enumerate(zip(axes[:-1, 0], panels)):
+        for c, ph in enumerate(moving):
+            r = ph["recs"]
+            s = ph["tau"] if use_tc else t[r] - ph["t0"]
+            v = y[r]
+            if lab.startswith("X"):  # since the phase start, also where displacement is per phase
+                v = y[r] - y[r[0]] if crest is not None else np.r_[0.0, y[r[1:]]]
+                v = v / ph["a"]["L_eq"] if scale else v
+            ax.plot(s, v, color=f"C{c}", marker="." if len(r) < 60 else None, ms=4, label=ph["name"])
+            tt = ph["T"] / ph["tc"] if use_tc else ph["T"]
+            if np.isfinite(tt):
+                ax.axvline(tt, color=f"C{c}", ls=(4 * c, (4, 4 * max(len(moving) - 1, 1))), lw=1.2,
+                           label=f"{ph['sym']}{'/t_c' if use_tc else ''} = {tt:.3g}" if j == 0 else None)
+        ax.set_ylabel(lab)
         ax.grid(alpha=0.3)
-        if len(lines) > 1:
-            ax.legend(fontsize=8)
-    axes[-1, 0].set_xlabel("t / t_c" if tc is not None else "t (s)")
+        ax.tick_params(labelbottom=ax is axes[-2, 0])
+    axes[-2, 0].set_xlabel("t / t_c since the phase start" if use_tc else "t - t_start (s) since the phase start")
+    axes[0, 0].legend(fontsize=7)
     axes[0, 0].set_title(title, fontsize=10)
-    fig.tight_layout()
+    tab = axes[-1, 0]
+    tab.axis("off")
+    num = lambda v, spec: format(v, spec) if np.isfinite(v) else "-"  # noqa: E731
+    rows = [[str(ph["k"]), ph["flow"], num(ph["T"] / ph["tc"], ".3f"), num(ph["a"]["L_eq"], ".4f"),
+             num(ph["a"]["Z_over_L"], ".4f")] for ph in plist]
+    table = tab.table(cellText=rows, colLabels=["phase", "direction", "T / t_c", "L_eq (m)", "Z/L (end)"],
+                      loc="center", cellLoc="center")
+    table.auto_set_font_size(False)
+    table.set_fontsize(8)
     return fig
-
-
-def plot_series(ds, t, tc):
-    """Crest height, shape ratios, lengths, positions and sand volume change against time."""
-    def have(*names):
-        return [(n, ds[n].values) for n in names if n in ds.variables]
-    if "crest_height" in ds.variables:
-        crest = [("crest_height", ds.crest_height.values * 1e3)]
-    else:
-        crest = [("max(h - h_floor)", (ds.h - ds.h_floor).max("x").values * 1e3)]
-    vol = ds.sand_volume.values
-    panels = [("crest height (mm)", crest),
-              ("ratio", have("Z_over_L", "Lstoss_over_L")),
-              ("length (m)", have("dune_length", "stoss_length")),
-              ("position (m)", have("crest_position", "displacement")),
-              ("(V - V0) / V0", [("sand volume", (vol - vol[0]) / vol[0] if vol[0] else vol * np.nan)])]
-    panels = [p for p in panels if p[1]]
-    title = f"{ds.attrs.get('title', '')}; dashed: flow direction changes"
-    return series_axes(ds, t, tc, panels, title)
-
-
-def plot_overlap(ds, t, tc):
-    """Static (never-eroded / overlapping) sand fractions against time."""
-    lines = [(n, ds[n].values) for n in ("static_fraction_overlap", "static_fraction_never_eroded")
-             if n in ds.variables]
-    return series_axes(ds, t, tc, [("static fraction", lines)], ds.attrs.get("title", ""))
 
 
 def main(argv=None):
@@ -216,13 +322,13 @@ def main(argv=None):
     prefix = args.out or (args.file[:-3] if args.file.endswith(".nc") else args.file)
     try:
         ds = load(args.file)
-        t = ds.time.values.astype(float)
-        t = t - t[0]  # seconds since the first record
-        tc = ds.t_over_tc.values if "t_over_tc" in ds.variables else None
-        figures = {"profiles": plot_profiles(ds, t, tc, args.file), "series": plot_series(ds, t, tc)}
-        if "static_fraction_overlap" in ds.variables:
-            figures["overlap"] = plot_overlap(ds, t, tc)
+        t = ds.time.values.astype(float)  # s since the run began, as the phase attributes
+        plist, title = phases(ds, t), ds.attrs.get("title", os.path.basename(args.file))
+        figures = {name: plot(ds, t, plist, title) for name, plot in
+                   (("profiles", plot_profiles), ("overlap", plot_overlap), ("series", plot_series))}
         for name, fig in figures.items():
+            if fig is None:
+                continue
             out = f"{prefix}_{name}.png"
             try:
                 fig.savefig(out, dpi=130)

@@ -185,6 +185,21 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
       ratio.push_back((record_time[r] - ps.start) / ps.t_c);
     writer.rewrite_series("t_c", first, tc);
     writer.rewrite_series("t_over_tc", first, ratio);
+    const std::string key = "phase" + std::to_string(ps.index + 1) + "_";
+    for (const auto& [name, value] : {std::pair<const char*, double>{"direction", ps.direction},
+                                      {"u_star", ps.u_star},
+                                      {"start", ps.start},
+                                      {"end", ps.end},
+                                      {"steady", ps.steady ? 1.0 : 0.0},
+                                      {"development_time", ps.steady ? ps.development_time : NAN},
+                                      {"L_eq", ps.L_eq},
+                                      {"t_c", ps.t_c},
+                                      {"Z", ps.last.shape.height},
+                                      {"Z_over_L", ps.last.Z_over_L},
+                                      {"Lstoss_over_L", ps.last.Lstoss_over_L},
+                                      {"static_fraction_never_eroded", ps.developed.never_eroded},
+                                      {"static_fraction_overlap", ps.developed.overlap}})
+      writer.put_global(key + name, value);
   });
 
   double planned = 0.0;

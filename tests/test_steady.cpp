@@ -57,8 +57,9 @@ TEST(Steady, ExponentialRelaxationEntersItsBandWhereExpected) {
     for (double window : {10.0, 20.0, 40.0}) {
       const auto p = find_plateau(s.t, s.f, {window, tol}, 0.0);
       ASSERT_TRUE(p);
-      std::printf("  tol %.3f window %4.0f: T_dev = %6.2f (tau ln(a/tol) = %6.2f), detected %6.2f\n",
-                  tol, window, p->start, tau * std::log(a / tol), p->detected);
+      std::printf(
+          "  tol %.3f window %4.0f: T_dev = %6.2f (tau ln(a/tol) = %6.2f), detected %6.2f\n", tol,
+          window, p->start, tau * std::log(a / tol), p->detected);
       // The settled value f_s (mean of the newest quarter window) still lies above the asymptote
       // at detection, so the entry is where f = f_s (1 + tol): slightly before tau ln(a/tol),
       // the closer the longer the window. f_s is taken at the middle of that quarter.

@@ -113,6 +113,13 @@ void OutputWriter::write(const Snapshot& s) {
   file_.sync();
 }
 
+void OutputWriter::put_global(const std::string& name, double value) {
+  file_.check(nc_redef(file_.id()), "reopening definitions");
+  file_.put_attribute(nc::global, name, value);
+  file_.end_definitions();
+  file_.sync();
+}
+
 void OutputWriter::rewrite_series(std::string_view name, std::size_t first,
                                   std::span<const double> values) {
   if (values.empty())

@@ -8,8 +8,7 @@
 
 namespace dunes {
 
-ReadProfile read_profile(const std::string& path, long time_index, const Grid1D& grid,
-                         long phase) {
+ReadProfile read_profile(const std::string& path, long time_index, const Grid1D& grid, long phase) {
   auto fail = [&](const std::string& why) -> SceneError {
     return SceneError(path + ": initial.file: " + why);
   };

@@ -34,6 +34,8 @@ public:
   void write(const Snapshot& s);
   // Replaces the values of a series from record `first` on (e.g. t_over_tc once t_c is known).
   void rewrite_series(std::string_view name, std::size_t first, std::span<const double> values);
+  // Adds (or replaces) a global attribute after the records began, e.g. a phase's summary.
+  void put_global(const std::string& name, double value);
   std::size_t records() const { return records_; }
   const std::string& path() const { return file_.path(); }
 
