@@ -92,10 +92,8 @@ def attr(ds, k, key):
 
 def phases(ds, t):
     """One dict per flow phase: its records (recs[0] = the record at its start), times, labels."""
-    tag = var(ds, "phase")
-    flow = ds.flow_direction.values.astype(float)
-    key = tag if tag is not None else flow
-    cuts = np.flatnonzero(np.diff(key) != 0) + 1
+    tag, flow = var(ds, "phase"), ds.flow_direction.values.astype(float)
+    cuts = np.flatnonzero(np.diff(flow if tag is None else tag) != 0) + 1  # by phase, else by flow
     ttc, tcv, out, moving = var(ds, "t_over_tc"), var(ds, "t_c"), [], 0
     for n, idx in enumerate(np.split(np.arange(len(t)), cuts), 1):
         k = int(tag[idx[0]]) if tag is not None and np.isfinite(tag[idx[0]]) else n
@@ -107,10 +105,8 @@ def phases(ds, t):
         t0 = a["start"] if np.isfinite(a["start"]) else t[recs[0]]
         t1 = a["end"] if np.isfinite(a["end"]) else t[idx[-1]]
         tc = a["t_c"] if np.isfinite(a["t_c"]) or tcv is None else tcv[idx[-1]]
-        if ttc is not None:
-            tau = np.r_[0.0, ttc[idx]] if len(recs) > len(idx) else ttc[idx]
-        else:
-            tau = (t[recs] - t0) / tc if np.isfinite(tc) else None
+        tau = (t[recs] - t0) / tc if np.isfinite(tc) else None  # t/t_c since the phase start
+        tau = tau if ttc is None else (np.r_[0.0, ttc[idx]] if len(recs) > len(idx) else ttc[idx])
         kind = ("reversal" if moving == -d else "development") if d else ""
         moving, flow_name = d if d else moving, DIRECTIONS.get(int(d), f"direction {d:g}")
         out.append(dict(k=k, d=d, recs=recs, t0=t0, t1=t1, tau=tau, T=a["development_time"], tc=tc,
@@ -121,9 +117,8 @@ def phases(ds, t):
 
 def dev_record(ph, t):
     """The record of the phase nearest start + T (None if T is unknown)."""
-    if not np.isfinite(ph["T"]):
-        return None
-    return ph["recs"][np.argmin(np.abs(t[ph["recs"]] - ph["t0"] - ph["T"]))]
+    recs = ph["recs"]
+    return recs[np.argmin(np.abs(t[recs] - ph["t0"] - ph["T"]))] if np.isfinite(ph["T"]) else None
 
 
 def snapshots(ph, t):
@@ -201,27 +196,19 @@ def plot_profiles(ds, t, plist, title):
                 moves = crest[snaps] - crest[snaps[0]]
         profiles = [shifted(x, sand[i], -m, length, periodic) for i, m in zip(snaps, moves)]
         panels.append((ph, snaps, dev, when, moves.any(), profiles))
-    wins = [window((np.array(p[5]) > SAND_MM).any(axis=0), periodic) for p in panels]
-    union = window((np.vstack([np.array(p[5]) for p in panels]) > SAND_MM).any(axis=0), periodic)
-    share = len(union) <= 2 * max(map(len, wins)) and len({p[4] for p in panels}) == 1
-    wins = [union] * len(wins) if share else wins
-    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 1.2 + 2.4 * len(panels)), sharex=share,
-                             squeeze=False, layout="constrained")
-    vmax = max(p[3].max() for p in panels)
-    norm = matplotlib.colors.Normalize(0.0, vmax if vmax > 0 else 1.0)
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 1.2 + 2.4 * len(panels)), squeeze=False,
+                             layout="constrained")
+    norm = matplotlib.colors.Normalize(0.0, max(max(p[3].max() for p in panels), 1e-9))
     symbol, fmt = ("t/t_c", ".3f") if use_tc else ("t - t_start (s)", ".3g")
-    for k, (ax, (ph, snaps, dev, when, moving, profiles), win) in enumerate(zip(axes[:, 0], panels, wins)):
+    for ax, (ph, snaps, dev, when, moving, profiles) in zip(axes[:, 0], panels):
+        win = window((np.array(profiles) > SAND_MM).any(axis=0), periodic)  # each panel its own x
         styles = [dict(color="k", lw=2.4, zorder=3, label=f"{ph['sym']}: {w:{fmt}}") if i == dev else
                   dict(color=CMAP(norm(w)), lw=1.3, label=f"{w:{fmt}}") for i, w in zip(snaps, when)]
         draw_profiles(ax, x, win, length, profiles, styles,
                       "x - X(t) + X(0) (m), frame moving with the crest X" if moving else "x (m)")
-        if share and k < len(panels) - 1:
-            ax.set_xlabel("")
         ax.set_ylim(0, 1.1 * max(max(p[win % len(x)].max() for p in profiles), SAND_MM))
-        span = f"t = {ph['t0']:.4g} to {ph['t1']:.4g} s"
-        if np.isfinite(ph["T"]):
-            span += f", {ph['sym']} = {ph['T']:.3g} s, shown to {t[snaps[-1]]:.4g} s"
-        ax.set_title(f"{ph['name']}; {span}", fontsize=9, loc="left")
+        span = f", {ph['sym']} = {ph['T']:.3g} s, shown to {t[snaps[-1]]:.4g} s" if dev is not None else ""
+        ax.set_title(f"{ph['name']}; t = {ph['t0']:.4g} to {ph['t1']:.4g} s{span}", fontsize=9, loc="left")
         ax.legend(title=symbol, fontsize=7, title_fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
     fig.suptitle(title, fontsize=10)
     return fig
@@ -233,17 +220,16 @@ def plot_overlap(ds, t, plist, title):
     if not chosen:
         note("no moving phase with a known development time: no overlap figure")
         return None
-    x, sand = ds.x.values, (ds.h - ds.h_floor).values * 1e3
+    x, sand, never = ds.x.values, (ds.h - ds.h_floor).values * 1e3, var(ds, "static_fraction_never_eroded")
     (length, periodic), crest = domain(ds), var(ds, "crest_position")
-    never = var(ds, "static_fraction_never_eroded")
     fig, axes = plt.subplots(len(chosen), 1, figsize=(8, 0.8 + 2.6 * len(chosen)), squeeze=False,
                              layout="constrained")
     for ax, (ph, dev) in zip(axes[:, 0], chosen):
         i0 = ph["recs"][0]
-        move = crest[dev] - crest[i0] if crest is not None else (
-            (np.argmax(sand[dev]) - np.argmax(sand[i0])) * (x[1] - x[0]))
-        if periodic:
-            move = (move + length / 2) % length - length / 2
+        if crest is not None:
+            move = crest[dev] - crest[i0]
+        else:
+            move = x[np.argmax(sand[dev])] - x[np.argmax(sand[i0])]
         init, now = shifted(x, sand[i0], move, length, periodic), sand[dev]
         both = np.minimum(init, now)
         computed = both.sum() / sand[i0].sum() if sand[i0].sum() > 0 else np.nan
@@ -273,16 +259,16 @@ def plot_series(ds, t, plist, title):
     moving = [ph for ph in plist if ph["d"]]
     crest, disp = var(ds, "crest_position"), var(ds, "displacement")
     scale = all(np.isfinite(ph["a"]["L_eq"]) for ph in moving)
-    panels = [(lab, y) for lab, y in (("Z / L", var(ds, "Z_over_L")), ("L_stoss / L", var(ds, "Lstoss_over_L")),
-              ("X / L_eq" if scale else "X (m)", crest if crest is not None else disp)) if y is not None]
+    panels = [(lab, y) for lab, y in (("Z / L", var(ds, "Z_over_L")),
+                                      ("L_stoss / L", var(ds, "Lstoss_over_L")),
+                                      ("X / L_eq" if scale else "X (m)", disp if crest is None else crest))
+              if y is not None]
     if not panels or not moving:
         note("no shape diagnostics or no moving phase: no series figure")
         return None
     use_tc = all(ph["tau"] is not None for ph in moving)
     fig = plt.figure(figsize=(8, 1.6 + 2.1 * len(panels)), layout="constrained")
     axes = fig.subplots(len(panels) + 1, 1, squeeze=False, height_ratios=[3] * len(panels) + [1.1])
-    for ax in axes[1:-1, 0]:
-        ax.sharex(axes[0, 0])
     for j, (ax, (lab, y)) in enumerate(zip(axes[:-1, 0], panels)):
         for c, ph in enumerate(moving):
             r = ph["recs"]
@@ -295,20 +281,22 @@ def plot_series(ds, t, plist, title):
             tt = ph["T"] / ph["tc"] if use_tc else ph["T"]
             if np.isfinite(tt):
                 ax.axvline(tt, color=f"C{c}", ls=(4 * c, (4, 4 * max(len(moving) - 1, 1))), lw=1.2,
-                           label=f"{ph['sym']}{'/t_c' if use_tc else ''} = {tt:.3g}" if j == 0 else None)
+                           label=f"{ph['sym']}{'/t_c' if use_tc else ''} = {tt:{'.3f' if use_tc else '.3g'}}"
+                           if j == 0 else None)
         ax.set_ylabel(lab)
         ax.grid(alpha=0.3)
+        if j:
+            ax.sharex(axes[0, 0])
         ax.tick_params(labelbottom=ax is axes[-2, 0])
-    axes[-2, 0].set_xlabel("t / t_c since the phase start" if use_tc else "t - t_start (s) since the phase start")
+    axes[-2, 0].set_xlabel("t / t_c since the phase start" if use_tc else "t - t_start (s)")
     axes[0, 0].legend(fontsize=7)
     axes[0, 0].set_title(title, fontsize=10)
-    tab = axes[-1, 0]
-    tab.axis("off")
+    axes[-1, 0].axis("off")
     num = lambda v, spec: format(v, spec) if np.isfinite(v) else "-"  # noqa: E731
     rows = [[str(ph["k"]), ph["flow"], num(ph["T"] / ph["tc"], ".3f"), num(ph["a"]["L_eq"], ".4f"),
              num(ph["a"]["Z_over_L"], ".4f")] for ph in plist]
-    table = tab.table(cellText=rows, colLabels=["phase", "direction", "T / t_c", "L_eq (m)", "Z/L (end)"],
-                      loc="center", cellLoc="center")
+    columns = ["phase", "direction", "T / t_c", "L_eq (m)", "Z/L (end)"]
+    table = axes[-1, 0].table(cellText=rows, colLabels=columns, loc="center", cellLoc="center")
     table.auto_set_font_size(False)
     table.set_fontsize(8)
     return fig

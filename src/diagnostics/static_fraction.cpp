@@ -20,7 +20,7 @@ double NeverEroded::fraction() const {
     total += initial_[i] - floor_[i];
     kept += std::min(initial_[i], lowest_[i]) - floor_[i];
   }
-  return total > 0.0 ? kept / total : 0.0;
+  return total > 0.0 ? std::clamp(kept / total, 0.0, 1.0) : 0.0; // round-off stays in [0, 1]
 }
 
 double overlap_fraction(std::span<const double> h0, std::span<const double> h,
