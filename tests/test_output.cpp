@@ -30,7 +30,7 @@ void write_records(const std::string& path, const Grid1D& grid, int records, boo
     Snapshot s;
     s.time = 10.0 * r;
     s.fields = {{"h", h}, {"h_flow", h}, {"tau", h}, {"q", q}, {"slope_angle", h}};
-    s.series = {{"flow_direction", 1.0}, {"sand_volume", 0.5}};
+    s.series = {{"flow_direction", 1.0}, {"sand_volume", 0.5}, {"phase", r < 2 ? 1.0 : 2.0}};
     out.write(s);
   }
 }
@@ -102,6 +102,10 @@ TEST(ProfileReader, ReadsTheLastOrAChosenRecord) {
   EXPECT_DOUBLE_EQ(last.time, 20.0);
   const ReadProfile first = read_profile(path, 0, grid);
   EXPECT_DOUBLE_EQ(first.h[5], 0.005);
+  // The last record of phase 1 is record 1 (records 0 and 1 belong to phase 1).
+  const ReadProfile phase_end = read_profile(path, -1, grid, 1);
+  EXPECT_DOUBLE_EQ(phase_end.time, 10.0);
+  EXPECT_THROW(read_profile(path, -1, grid, 3), SceneError);
 }
 
 TEST(ProfileReader, RefusesAnotherGridOrRecord) {

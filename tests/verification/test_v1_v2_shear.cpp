@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <vector>
 
@@ -79,6 +80,9 @@ TEST(V1, GaussianHillMatchesHilbertTransformSolution) {
   const auto up = static_cast<std::size_t>(
       std::min_element(t.begin() + centre - 3 * n / 200, t.begin() + centre) - t.begin());
   const auto upwind = refine(t, up, -0.5 * box, dx);
+  std::printf("V1: max |error| %.2e; tau(0) = %.6f; max %.6f at %.6f; lee min %.6f at %.6f; "
+              "upwind min %.6f at %.6f\n",
+              worst, t[centre], top.value, top.x, low.value, low.x, upwind.value, upwind.x);
   EXPECT_NEAR(upwind.x, -1.73158, 2e-4);
   EXPECT_NEAR(upwind.value, -0.22582, 5e-5);
 }
@@ -130,6 +134,7 @@ TEST(V2, ReversedFlowGivesTheMirrorImage) {
   }
   const auto imax = static_cast<std::size_t>(std::max_element(t.begin(), t.end()) - t.begin());
   const auto top = refine(t, imax, 0.5 * dx - 0.5 * length, dx);
+  std::printf("V2: reversed maximum %.6f at u = %+.6f\n", top.value, top.x);
   EXPECT_NEAR(top.x, +0.16876, 1e-3);
   EXPECT_NEAR(top.value, 1.19653, 1e-3);
   EXPECT_LT(q[m / 2], 0.0); // the flux runs in -x

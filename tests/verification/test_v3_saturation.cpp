@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "dunes/physics/saturation.hpp"
@@ -24,6 +25,9 @@ double step_error(SaturationScheme scheme, std::size_t n, double dx, double L) {
 } // namespace
 
 TEST(V3, ExponentialIntegratorIsExactForPiecewiseConstantSaturation) {
+  std::printf("V3: exponential integrator, max relative error %.2e (dx = L/25), %.2e (dx = L/2.5)\n",
+              step_error(SaturationScheme::exponential, 400, 0.5e-3, 12.65e-3),
+              step_error(SaturationScheme::exponential, 40, 5e-3, 12.65e-3));
   EXPECT_LT(step_error(SaturationScheme::exponential, 400, 0.5e-3, 12.65e-3), 1e-14);
   EXPECT_LT(step_error(SaturationScheme::exponential, 40, 5e-3, 12.65e-3), 1e-14);
 }
@@ -34,6 +38,8 @@ TEST(V3, ImplicitUpwindConvergesAtFirstOrder) {
   for (std::size_t n : {100, 200, 400, 800}) {
     const double e =
         step_error(SaturationScheme::implicit_upwind, n, domain / static_cast<double>(n), L);
+    std::printf("V3: implicit upwind, dx = L_sat/%.2f: max relative error %.3e\n",
+                L * static_cast<double>(n) / domain, e);
     if (previous > 0.0) {
       const double order = std::log2(previous / e);
       EXPECT_NEAR(order, 1.0, 0.08) << "n = " << n;

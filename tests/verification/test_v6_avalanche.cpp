@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <vector>
 
@@ -24,6 +25,9 @@ TEST(V6, FortyFiveDegreePileRelaxesToTheDynamicAngle) {
     h[i] = std::max(0.0, 0.1 - std::abs((static_cast<double>(i) + 0.5) * dx - 0.2));
   const double before = total(h);
   const auto r = relax_avalanches(h, floor, dx, true, glass);
+  std::printf("V6: 45 degree pile -> steepest slope %.6f deg (dynamic angle 24), %d sweeps, "
+              "relative mass change %.1e\n",
+              std::atan(r.max_slope) * 180 / M_PI, r.sweeps, std::abs(total(h) - before) / before);
   EXPECT_GT(r.sweeps, 0);
   EXPECT_LE(r.max_slope, glass.tan_dynamic * (1.0 + 1e-6));
   EXPECT_NEAR(total(h), before, 1e-14 * before);
