@@ -76,7 +76,7 @@ private:
   Flow flow_;
   Scales scales_;
   SaturatedFlux q_sat_law_;
-  ShearKernel1D shear_;
+  ShearKernel shear_;
   BubbleSettings bubble_;
   SaturationSettings saturation_;
   AvalancheSettings avalanche_;

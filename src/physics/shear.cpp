@@ -20,19 +20,25 @@ std::size_t padded_size(std::size_t nx, bool periodic) {
 }
 } // namespace
 
-ShearKernel1D::ShearKernel1D(std::size_t nx, double dx, bool periodic, double A, double B,
-                             bool measure_plans)
-    : nx_(nx), n_fft_(padded_size(nx, periodic)), periodic_(periodic) {
+ShearKernel::ShearKernel(std::size_t nx, double dx, bool periodic, double A, double B,
+                         std::size_t rows, bool measure_plans)
+    : nx_(nx), rows_(rows), n_fft_(padded_size(nx, periodic)), periodic_(periodic) {
   const std::size_t n_modes = n_fft_ / 2 + 1;
-  real_ = static_cast<double*>(fftw_malloc(sizeof(double) * n_fft_));
-  spectrum_ = reinterpret_cast<std::complex<double>*>(fftw_malloc(sizeof(fftw_complex) * n_modes));
+  real_ = static_cast<double*>(fftw_malloc(sizeof(double) * n_fft_ * rows_));
+  spectrum_ =
+      reinterpret_cast<std::complex<double>*>(fftw_malloc(sizeof(fftw_complex) * n_modes * rows_));
   if (!real_ || !spectrum_)
     throw std::bad_alloc();
   const int n = static_cast<int>(n_fft_);
+  const int modes = static_cast<int>(n_modes);
+  const int howmany = static_cast<int>(rows_);
   auto* spec = reinterpret_cast<fftw_complex*>(spectrum_);
   const unsigned flags = measure_plans ? FFTW_MEASURE : FFTW_ESTIMATE;
-  forward_ = fftw_plan_dft_r2c_1d(n, real_, spec, flags);
-  backward_ = fftw_plan_dft_c2r_1d(n, spec, real_, flags);
+  // Rows are contiguous: row r starts at r n_fft in real space and r n_modes in the spectrum.
+  forward_ =
+      fftw_plan_many_dft_r2c(1, &n, howmany, real_, nullptr, 1, n, spec, nullptr, 1, modes, flags);
+  backward_ =
+      fftw_plan_many_dft_c2r(1, &n, howmany, spec, nullptr, 1, modes, real_, nullptr, 1, n, flags);
   if (!forward_ || !backward_)
     throw std::runtime_error("FFTW could not plan the shear transform");
 
@@ -46,34 +52,42 @@ ShearKernel1D::ShearKernel1D(std::size_t nx, double dx, bool periodic, double A,
   }
 }
 
-ShearKernel1D::~ShearKernel1D() {
+ShearKernel::~ShearKernel() {
   fftw_destroy_plan(static_cast<fftw_plan>(forward_));
   fftw_destroy_plan(static_cast<fftw_plan>(backward_));
   fftw_free(real_);
   fftw_free(spectrum_);
 }
 
-void ShearKernel1D::perturbation(std::span<const double> surface, std::span<double> tau_hat1) {
-  if (surface.size() != nx_ || tau_hat1.size() != nx_)
-    throw std::invalid_argument("ShearKernel1D: field size differs from the grid");
-  double level = 0.0;
-  if (periodic_) {
-    for (double h : surface)
-      level += h;
-    level /= static_cast<double>(nx_);
-  } else {
-    level = 0.5 * (surface.front() + surface.back());
+void ShearKernel::perturbation(std::span<const double> surface, std::span<double> tau_hat1) {
+  if (surface.size() != nx_ * rows_ || tau_hat1.size() != nx_ * rows_)
+    throw std::invalid_argument("ShearKernel: field size differs from the grid");
+  for (std::size_t r = 0; r < rows_; ++r) {
+    const double* row = surface.data() + r * nx_;
+    double level = 0.0;
+    if (periodic_) {
+      for (std::size_t i = 0; i < nx_; ++i)
+        level += row[i];
+      level /= static_cast<double>(nx_);
+    } else {
+      level = 0.5 * (row[0] + row[nx_ - 1]);
+    }
+    double* out = real_ + r * n_fft_;
+    for (std::size_t i = 0; i < nx_; ++i)
+      out[i] = row[i] - level;
+    std::fill(out + nx_, out + n_fft_, 0.0);
   }
-  for (std::size_t i = 0; i < nx_; ++i)
-    real_[i] = surface[i] - level;
-  std::fill(real_ + nx_, real_ + n_fft_, 0.0);
 
   fftw_execute(static_cast<fftw_plan>(forward_));
   const std::size_t n_modes = symbol_.size();
-  for (std::size_t m = 0; m < n_modes; ++m)
-    spectrum_[m] *= symbol_[m];
+  for (std::size_t r = 0; r < rows_; ++r) {
+    std::complex<double>* spec = spectrum_ + r * n_modes;
+    for (std::size_t m = 0; m < n_modes; ++m)
+      spec[m] *= symbol_[m];
+  }
   fftw_execute(static_cast<fftw_plan>(backward_));
-  std::copy(real_, real_ + nx_, tau_hat1.begin());
+  for (std::size_t r = 0; r < rows_; ++r)
+    std::copy(real_ + r * n_fft_, real_ + r * n_fft_ + nx_, tau_hat1.begin() + r * nx_);
 }
 
 void total_shear_stress(double tau0, std::span<const double> tau_hat1,

@@ -55,7 +55,7 @@ std::vector<double> hill(double dx) {
 
 TEST(V1, GaussianHillMatchesHilbertTransformSolution) {
   const double dx = box / n;
-  ShearKernel1D kernel(n, dx, true, 1.0, 0.4, false);
+  ShearKernel kernel(n, dx, true, 1.0, 0.4, 1, false);
   const auto h = hill(dx);
   std::vector<double> t(n);
   kernel.perturbation(h, t);
@@ -89,7 +89,7 @@ TEST(V1, GaussianHillMatchesHilbertTransformSolution) {
 
 TEST(V1, WithoutAsymmetryTheMaximumSitsOnTheCrest) {
   const double dx = box / n;
-  ShearKernel1D kernel(n, dx, true, 1.0, 0.0, false);
+  ShearKernel kernel(n, dx, true, 1.0, 0.0, 1, false);
   const auto h = hill(dx);
   std::vector<double> t(n);
   kernel.perturbation(h, t);
