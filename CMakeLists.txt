@@ -46,6 +46,7 @@ add_library(dunes_core
   src/physics/exner.cpp
   src/physics/avalanche.cpp
   src/physics/stability.cpp
+  src/physics/transverse.cpp
   src/model.cpp
   src/initial.cpp
   src/integrators/explicit.cpp
