@@ -32,8 +32,8 @@ struct FlumeStep {
 void BM_ProfileStep(benchmark::State& st) {
   const auto n = static_cast<std::size_t>(st.range(0));
   FlumeStep setup(n);
-  ProfileModel model(setup.params, setup.bed.floor);
-  ExplicitStepper stepper(n);
+  SlicedModel model(setup.params, setup.bed.floor);
+  ExplicitStepper stepper(model);
   State s;
   s.h = setup.bed.h;
   StepControl control;

@@ -39,7 +39,7 @@ std::string describe_scene(const Scene& scene) {
   out << "tau0 = " << s.tau0 << " Pa, tau_threshold = " << s.tau_threshold << " Pa\n";
   out << "q_sat_flat = " << q0 << " m2/s (bulk volume per unit width)\n";
   // The stability step on a flat bed, from the linearised scheme.
-  ProfileModel model(m, std::vector<double>(grid.nx, 0.0));
+  SlicedModel model(m, std::vector<double>(grid.nx, 0.0));
   std::vector<double> flat(grid.nx, 1.0), q(grid.nx + 1);
   model.face_fluxes(flat, 0.0, q);
   out << "stability_step_flat_bed = " << model.stable_step(1.0) << " s  (SSP-RK3 limit; runs use "

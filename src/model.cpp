@@ -15,34 +15,52 @@ namespace {
 double tan_deg(double deg) {
   return std::tan(deg * std::numbers::pi / 180.0);
 }
+
+TransverseSettings transverse_settings(const ModelParams& p, const Scales& s, double dy) {
+  const double deflection = s.tau0 > 0.0 && p.transport.slope_mu > 0.0
+                                ? s.u_threshold / (p.flow.u_star * p.transport.slope_mu)
+                                : 0.0;
+  return {p.slices.transverse == 2 ? TransverseLaw::flux_proportional : TransverseLaw::linear,
+          p.slices.diffusivity, deflection, dy, p.slices.periodic};
+}
 } // namespace
 
-ProfileModel::ProfileModel(const ModelParams& params, std::vector<double> floor)
+SlicedModel::SlicedModel(const ModelParams& params, std::vector<double> floor)
     : params_(params), grid_(params.grid.nx, params.grid.length, params.grid.boundary),
-      floor_(std::move(floor)), floor_mirrored_(floor_), scales_(derive_scales(params)),
-      q_sat_law_(params),
-      shear_(grid_.nx, grid_.dx, grid_.periodic(), params.shear.A, params.shear.B),
+      ny_(std::max<std::size_t>(1, params.slices.ny)),
+      dy_(ny_ > 1 ? params.slices.width / static_cast<double>(ny_) : 1.0), floor_(std::move(floor)),
+      floor_mirrored_(floor_), scales_(derive_scales(params)), q_sat_law_(params),
+      shear_(grid_.nx, grid_.dx, grid_.periodic(), params.shear.A, params.shear.B, ny_),
       bubble_{tan_deg(params.shear.separation_angle_deg), params.shear.reattachment_slope},
       saturation_{grid_.dx / scales_.saturation_length, params.transport.scheme,
                   params.transport.floor_ramp_diameters * params.grains.diameter},
-      avalanche_{tan_deg(params.avalanche.static_angle_deg),
-                 tan_deg(params.avalanche.dynamic_angle_deg), params.avalanche.max_sweeps} {
-  const std::size_t n = grid_.nx;
+      transverse_(transverse_settings(params, scales_, dy_)),
+      avalanches_({grid_.nx, ny_, grid_.dx, dy_, grid_.periodic(), params.slices.periodic},
+                  {tan_deg(params.avalanche.static_angle_deg),
+                   tan_deg(params.avalanche.dynamic_angle_deg), params.avalanche.max_sweeps}) {
+  const std::size_t n = cells();
   if (floor_.size() != n)
-    throw std::invalid_argument("ProfileModel: the floor has the wrong number of cells");
-  mirror_cells(floor_mirrored_);
+    throw std::invalid_argument("SlicedModel: the floor has the wrong number of cells");
+  mirror_slices(floor_mirrored_);
   fields_.tau.assign(n, 0.0);
   fields_.surface.assign(n, 0.0);
-  fields_.q.assign(n + 1, 0.0);
-  for (auto* v : {&h_flow_, &surface_, &tau_hat_, &tau_, &q_sat_, &cover_})
+  fields_.q.assign(ny_ * (grid_.nx + 1), 0.0);
+  for (auto* v : {&h_flow_, &surface_, &tau_hat_, &tau_, &q_sat_, &cover_, &flux_cell_, &budget_})
     v->assign(n, 0.0);
   in_bubble_.assign(n, 0);
   set_flow({params.flow.u_star, params.flow.direction});
 }
 
-void ProfileModel::set_flow(const Flow& flow) {
+std::size_t SlicedModel::flux_size() const {
+  return ny_ * (grid_.nx + 1) + (transverse() ? (ny_ + 1) * grid_.nx : 0);
+}
+
+void SlicedModel::set_flow(const Flow& flow) {
   flow_ = flow;
+  ModelParams now = params_;
+  now.flow.u_star = flow.u_star;
   scales_ = derive_scales(params_, flow.u_star);
+  transverse_ = transverse_settings(now, scales_, dy_);
   const double slope_term =
       params_.transport.slope_correction && scales_.tau0 > 0.0
           ? scales_.tau_threshold / (scales_.tau0 * params_.transport.slope_mu)
@@ -52,7 +70,19 @@ void ProfileModel::set_flow(const Flow& flow) {
   radius_per_Qtau_ = spectral_radius(unit, grid_.nx, grid_.dx, relaxation_weight(saturation_));
 }
 
-void ProfileModel::face_fluxes(std::span<const double> h, double dt, std::span<double> q) {
+void SlicedModel::mirror_slices(std::span<double> c) const {
+  for (std::size_t j = 0; j < ny_; ++j)
+    mirror_cells(c.subspan(j * grid_.nx, grid_.nx));
+}
+
+void SlicedModel::mirror_slice_faces(std::span<double> f) const {
+  for (std::size_t j = 0; j < ny_; ++j)
+    mirror_face_fluxes(f.subspan(j * (grid_.nx + 1), grid_.nx + 1));
+}
+
+void SlicedModel::face_fluxes(std::span<const double> h, double dt, std::span<double> q) {
+  const std::size_t nxf = ny_ * (grid_.nx + 1);
+  const auto qx = q.first(nxf);
   if (flow_.direction == 0 || flow_.u_star <= 0.0) {
     // Stopped flow: no stress, no transport (avalanches still act, see relax()).
     std::fill(q.begin(), q.end(), 0.0);
@@ -60,97 +90,184 @@ void ProfileModel::face_fluxes(std::span<const double> h, double dt, std::span<d
     std::copy(h.begin(), h.end(), fields_.surface.begin());
     std::fill(fields_.q.begin(), fields_.q.end(), 0.0);
     fields_.bubbles = 0;
+    largest_diffusivity_ = 0.0;
     return;
   }
   if (flow_.direction > 0) {
-    fluxes_along_flow(h, floor_, dt, q);
+    fluxes_along_flow(h, floor_, dt, qx);
     std::copy(tau_.begin(), tau_.end(), fields_.tau.begin());
     std::copy(surface_.begin(), surface_.end(), fields_.surface.begin());
   } else {
     std::copy(h.begin(), h.end(), h_flow_.begin());
-    mirror_cells(h_flow_);
-    fluxes_along_flow(h_flow_, floor_mirrored_, dt, q);
-    mirror_face_fluxes(q);
-    std::reverse_copy(tau_.begin(), tau_.end(), fields_.tau.begin());
-    std::reverse_copy(surface_.begin(), surface_.end(), fields_.surface.begin());
+    mirror_slices(h_flow_);
+    fluxes_along_flow(h_flow_, floor_mirrored_, dt, qx);
+    mirror_slice_faces(qx);
+    std::copy(tau_.begin(), tau_.end(), fields_.tau.begin());
+    std::copy(surface_.begin(), surface_.end(), fields_.surface.begin());
+    mirror_slices(fields_.tau);
+    mirror_slices(fields_.surface);
   }
-  std::copy(q.begin(), q.end(), fields_.q.begin());
+  std::copy(qx.begin(), qx.end(), fields_.q.begin());
+  if (!transverse())
+    return;
+  // §4.3, §7: transverse transport from the slope across the slices; the flux-proportional
+  // law scales with the streamwise flux at each cell.
+  const std::size_t nx = grid_.nx;
+  for (std::size_t j = 0; j < ny_; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      flux_cell_[j * nx + i] =
+          0.5 * (std::abs(qx[j * (nx + 1) + i]) + std::abs(qx[j * (nx + 1) + i + 1]));
+  const auto qy = q.subspan(nxf);
+  transverse_fluxes(h, flux_cell_, nx, transverse_, qy);
+  largest_diffusivity_ = largest_diffusivity(flux_cell_, transverse_);
+  if (dt > 0.0)
+    limit_transverse(h, qx, dt, qy);
 }
 
-void ProfileModel::fluxes_along_flow(std::span<const double> h, std::span<const double> floor,
-                                     double dt, std::span<double> q) {
-  const std::size_t n = grid_.nx;
+void SlicedModel::fluxes_along_flow(std::span<const double> h, std::span<const double> floor,
+                                    double dt, std::span<double> qx) {
+  const std::size_t nx = grid_.nx;
   const double dx = grid_.dx;
   const bool periodic = grid_.periodic();
 
-  // §3: the surface the flow sees, then §2.1: its stress.
+  // §3: the surface the flow sees, slice by slice, then §2.1: its stress, all slices at once.
+  fields_.bubbles = 0;
   if (params_.shear.bubble) {
-    fields_.bubbles = separation_envelope(h, dx, periodic, bubble_, surface_, in_bubble_);
+    for (std::size_t j = 0; j < ny_; ++j)
+      fields_.bubbles += separation_envelope(h.subspan(j * nx, nx), dx, periodic, bubble_,
+                                             std::span(surface_).subspan(j * nx, nx),
+                                             std::span(in_bubble_).subspan(j * nx, nx));
   } else {
     std::copy(h.begin(), h.end(), surface_.begin());
     std::fill(in_bubble_.begin(), in_bubble_.end(), 0);
-    fields_.bubbles = 0;
   }
   shear_.perturbation(surface_, tau_hat_);
   total_shear_stress(scales_.tau0, tau_hat_, in_bubble_, tau_);
 
-  // §4.2-4.3: saturated flux with the slope of the bed along the flow (central differences;
-  // one-sided at the ends of an open domain).
-  for (std::size_t i = 0; i < n; ++i) {
-    q_sat_[i] = q_sat_law_(tau_[i], bed_slope(h, i, dx, periodic));
-    cover_[i] = h[i] - floor[i];
-  }
-
-  // §4.1, §4.4: relaxation towards saturation along the flow, then the floor limit (§10.4).
+  // §4.2-4.3: saturated flux with the slope of the bed along the flow; §4.1, §4.4: relaxation
+  // towards saturation along the flow, slice by slice.
   const double influx = params_.flow.influx_fraction * q_sat_law_(scales_.tau0, 0.0);
-  relax_flux(q_sat_, cover_, saturation_, periodic, influx, q);
+  for (std::size_t j = 0; j < ny_; ++j) {
+    const auto row = h.subspan(j * nx, nx);
+    for (std::size_t i = 0; i < nx; ++i) {
+      const std::size_t c = j * nx + i;
+      q_sat_[c] = q_sat_law_(tau_[c], bed_slope(row, i, dx, periodic));
+      cover_[c] = h[c] - floor[c];
+    }
+    relax_flux(std::span(q_sat_).subspan(j * nx, nx), std::span(cover_).subspan(j * nx, nx),
+               saturation_, periodic, influx, qx.subspan(j * (nx + 1), nx + 1));
+  }
   if (dt > 0.0)
-    limit_to_sand_cover(q, cover_, dx, dt, periodic);
+    limit_along_flow(h, dt, qx);
 }
 
-void ProfileModel::limit_fluxes(std::span<const double> h, double dt, std::span<double> q) {
+void SlicedModel::limit_along_flow(std::span<const double> h, double dt, std::span<double> qx) {
+  // h and qx in the flow's frame; the floor too.
+  const std::size_t nx = grid_.nx;
+  const auto& floor = flow_.direction > 0 ? floor_ : floor_mirrored_;
+  for (std::size_t c = 0; c < cells(); ++c)
+    cover_[c] = h[c] - floor[c];
+  for (std::size_t j = 0; j < ny_; ++j)
+    limit_to_sand_cover(qx.subspan(j * (nx + 1), nx + 1), std::span(cover_).subspan(j * nx, nx),
+                        grid_.dx, dt, grid_.periodic());
+}
+
+void SlicedModel::limit_transverse(std::span<const double> h, std::span<const double> qx, double dt,
+                                   std::span<double> qy) {
+  // What each cell may still give across the slices once its streamwise budget is spent: its
+  // cover plus the streamwise net inflow of the step. Outgoing transverse fluxes of a cell are
+  // scaled down together when they would take more; each face has one donor, so this keeps the
+  // update conservative, and ignoring transverse inflow keeps it safe.
+  const std::size_t nx = grid_.nx;
+  for (std::size_t j = 0; j < ny_; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const std::size_t c = j * nx + i, f = j * (nx + 1) + i;
+      const double budget = std::max(0.0, h[c] - floor_[c] + dt * (qx[f] - qx[f + 1]) / grid_.dx);
+      const double out = std::max(0.0, -qy[c]) + std::max(0.0, qy[c + nx]); // faces j, j+1
+      budget_[c] = out * dt / dy_ > budget ? (1.0 - 1e-12) * budget * dy_ / (out * dt) : 1.0;
+    }
+  for (std::size_t j = 0; j <= ny_; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      double& v = qy[j * nx + i];
+      if (v == 0.0)
+        continue;
+      // Donor: the slice below for a flux towards +y, the slice above otherwise (periodic wrap).
+      long donor = v > 0.0 ? long(j) - 1 : long(j);
+      if (donor < 0)
+        donor = long(ny_) - 1;
+      if (donor >= long(ny_))
+        donor = 0;
+      v *= budget_[static_cast<std::size_t>(donor) * nx + i];
+    }
+  if (params_.slices.periodic) // faces 0 and ny are one face: keep the donor-limited value
+    for (std::size_t i = 0; i < nx; ++i)
+      qy[i] = qy[ny_ * nx + i] =
+          std::abs(qy[i]) < std::abs(qy[ny_ * nx + i]) ? qy[i] : qy[ny_ * nx + i];
+}
+
+void SlicedModel::limit_fluxes(std::span<const double> h, double dt, std::span<double> q) {
   if (flow_.direction == 0 || dt <= 0.0)
     return;
-  const std::size_t n = grid_.nx;
-  const bool forward = flow_.direction > 0;
-  const auto& floor = forward ? floor_ : floor_mirrored_;
-  std::copy(h.begin(), h.end(), h_flow_.begin());
-  if (!forward) {
-    mirror_cells(h_flow_);
-    mirror_face_fluxes(q);
+  const std::size_t nxf = ny_ * (grid_.nx + 1);
+  const auto qx = q.first(nxf);
+  if (flow_.direction > 0) {
+    limit_along_flow(h, dt, qx);
+  } else {
+    std::copy(h.begin(), h.end(), h_flow_.begin());
+    mirror_slices(h_flow_);
+    mirror_slice_faces(qx);
+    limit_along_flow(h_flow_, dt, qx);
+    mirror_slice_faces(qx);
   }
-  for (std::size_t i = 0; i < n; ++i)
-    cover_[i] = h_flow_[i] - floor[i];
-  limit_to_sand_cover(q, cover_, grid_.dx, dt, grid_.periodic());
-  if (!forward)
-    mirror_face_fluxes(q);
-  std::copy(q.begin(), q.end(), fields_.q.begin());
+  std::copy(qx.begin(), qx.end(), fields_.q.begin());
+  if (transverse())
+    limit_transverse(h, qx, dt, q.subspan(nxf));
 }
 
-void ProfileModel::tendency(std::span<const double> q, std::span<double> dhdt) const {
-  exner_tendency(q, grid_.dx, dhdt);
+void SlicedModel::tendency(std::span<const double> q, std::span<double> dhdt) const {
+  const std::size_t nx = grid_.nx;
+  for (std::size_t j = 0; j < ny_; ++j)
+    exner_tendency(q.subspan(j * (nx + 1), nx + 1), grid_.dx, dhdt.subspan(j * nx, nx));
+  if (transverse())
+    add_transverse_tendency(q.subspan(ny_ * (nx + 1)), nx, dy_, dhdt);
 }
 
-AvalancheReport ProfileModel::relax(std::span<double> h) const {
+BoundaryExchange SlicedModel::boundary_exchange(std::span<const double> q) const {
+  BoundaryExchange b;
+  if (grid_.periodic())
+    return b;
+  const std::size_t nx = grid_.nx;
+  for (std::size_t j = 0; j < ny_; ++j) {
+    const double left = q[j * (nx + 1)], right = q[j * (nx + 1) + nx];
+    b.in += (std::max(left, 0.0) + std::max(-right, 0.0)) * dy_;
+    b.out += (std::max(-left, 0.0) + std::max(right, 0.0)) * dy_;
+  }
+  return b;
+}
+
+AvalancheReport SlicedModel::relax(std::span<double> h) {
   if (!params_.avalanche.enabled)
     return {};
   if (flow_.direction >= 0)
-    return relax_avalanches(h, floor_, grid_.dx, grid_.periodic(), avalanche_);
+    return avalanches_.relax(h, floor_);
   // In the flow's frame, so that a reversed run stays the exact mirror of a forward one.
-  mirror_cells(h);
-  const AvalancheReport r =
-      relax_avalanches(h, floor_mirrored_, grid_.dx, grid_.periodic(), avalanche_);
-  mirror_cells(h);
+  mirror_slices(h);
+  const AvalancheReport r = avalanches_.relax(h, floor_mirrored_);
+  mirror_slices(h);
   return r;
 }
 
-double ProfileModel::stable_step(double fraction) const {
+double SlicedModel::stable_step(double fraction) const {
   if (flow_.direction == 0 || flow_.u_star <= 0.0)
     return std::numeric_limits<double>::infinity();
   double steepest_response = 0.0;
   for (double t : fields_.tau)
     steepest_response = std::max(steepest_response, q_sat_law_.derivative(t));
-  const double radius = scales_.tau0 * steepest_response * radius_per_Qtau_;
+  // Streamwise modes fill a half-disc of this radius; transverse ones add at most 4 D / dy^2
+  // along the negative real axis, so the sum stays in the half-disc of the summed radius.
+  double radius = scales_.tau0 * steepest_response * radius_per_Qtau_;
+  if (transverse())
+    radius += 4.0 * largest_diffusivity_ / (dy_ * dy_);
   if (radius <= 0.0)
     return std::numeric_limits<double>::infinity();
   return fraction * ssprk3_stability_radius / radius;

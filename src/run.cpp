@@ -104,7 +104,7 @@ std::vector<Phase> phases_of(const std::vector<FlowPhaseParams>& schedule, DuneT
 RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   const auto& p = scene.params;
   InitialBed bed = initial_bed(scene);
-  ProfileModel model(p.model, bed.floor);
+  SlicedModel model(p.model, bed.floor);
   const Grid1D& grid = model.grid();
 
   RunSummary summary;

@@ -6,8 +6,8 @@
 
 namespace dunes {
 
-Simulation::Simulation(ProfileModel& model, State initial, SimulationSettings settings)
-    : model_(model), state_(std::move(initial)), settings_(settings), stepper_(model.grid().nx),
+Simulation::Simulation(SlicedModel& model, State initial, SimulationSettings settings)
+    : model_(model), state_(std::move(initial)), settings_(settings), stepper_(model),
       start_(std::chrono::steady_clock::now()) {}
 
 void Simulation::set_phases(std::vector<Phase> phases) {

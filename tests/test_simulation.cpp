@@ -22,7 +22,7 @@ std::vector<double> bump(std::size_t n) {
 } // namespace
 
 TEST(Simulation, CallbacksLandExactlyOnTheirTimes) {
-  ProfileModel model(ring(), std::vector<double>(128, 0.0));
+  SlicedModel model(ring(), std::vector<double>(128, 0.0));
   State s;
   s.h = bump(128);
   SimulationSettings settings;
@@ -41,7 +41,7 @@ TEST(Simulation, CallbacksLandExactlyOnTheirTimes) {
 TEST(Simulation, StoppedFlowMovesNothingButAvalanches) {
   ModelParams p = ring();
   p.flow.direction = 0;
-  ProfileModel model(p, std::vector<double>(128, 0.0));
+  SlicedModel model(p, std::vector<double>(128, 0.0));
   State s;
   s.h = bump(128); // a vertical step: avalanches flatten it to the dynamic angle
   SimulationSettings settings;
@@ -56,7 +56,7 @@ TEST(Simulation, StoppedFlowMovesNothingButAvalanches) {
 }
 
 TEST(Simulation, MaxStepsIsAGuard) {
-  ProfileModel model(ring(), std::vector<double>(128, 0.0));
+  SlicedModel model(ring(), std::vector<double>(128, 0.0));
   State s;
   s.h = bump(128);
   SimulationSettings settings;
@@ -66,7 +66,7 @@ TEST(Simulation, MaxStepsIsAGuard) {
 }
 
 TEST(Simulation, PhasesChangeTheFlowExactlyOnTime) {
-  ProfileModel model(ring(), std::vector<double>(128, 0.0));
+  SlicedModel model(ring(), std::vector<double>(128, 0.0));
   State s;
   s.h = bump(128);
   Simulation sim(model, s, SimulationSettings{});
@@ -94,7 +94,7 @@ TEST(Simulation, PhasesChangeTheFlowExactlyOnTime) {
 }
 
 TEST(Simulation, ACriterionEndsAPhaseEarly) {
-  ProfileModel model(ring(), std::vector<double>(128, 0.0));
+  SlicedModel model(ring(), std::vector<double>(128, 0.0));
   State s;
   s.h = bump(128);
   Simulation sim(model, s, SimulationSettings{});

@@ -1,10 +1,17 @@
 #pragma once
-// The 2D profile model h(x): the state's tendency for a given flow, and the projections applied
-// after a step (avalanches). It owns no time loop: a Simulation drives it (simulation.hpp).
+// The sliced model h(x, y): ny slices along the flow, each with its own shear stress (the 1D
+// kernel, one batched transform for all slices), separation bubble and flux saturation, coupled
+// by transverse transport and by avalanches in x and y (physics.md §6.4, §7). One slice is the 2D
+// profile model, computed by exactly the same code. The model gives the tendency for a given
+// flow and the projections applied after a step; it owns no time loop (simulation.hpp).
 //
-// Every kernel works for a flow in +x. A flow in -x is computed by mirroring the profile, running
+// Every kernel works for a flow in +x. A flow in -x is computed by mirroring each slice, running
 // the same kernels and mirroring the results back (physics.md §2.1, §10.6), which makes a
 // reversed run the exact mirror image of a forward one.
+//
+// Layout: cells row-major, slice j holds cells [j nx, (j+1) nx). The flux vector holds the
+// x-faces of every slice (ny x (nx+1), +x positive), then, with transverse transport, the
+// y-faces ((ny+1) x nx, +y positive).
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -16,6 +23,7 @@
 #include "dunes/physics/saturation.hpp"
 #include "dunes/physics/shear.hpp"
 #include "dunes/physics/transport.hpp"
+#include "dunes/physics/transverse.hpp"
 
 namespace dunes {
 
@@ -28,36 +36,45 @@ struct Flow {
 struct FluxFields {
   std::vector<double> tau;     // bed shear stress (Pa), cells
   std::vector<double> surface; // surface seen by the flow h_s (m), cells
-  std::vector<double> q;       // bulk flux (m^2/s), faces 0..nx, positive in +x
+  std::vector<double> q;       // streamwise bulk flux (m^2/s), x-faces of every slice
   std::size_t bubbles = 0;
 };
 
-class ProfileModel {
+// Sand crossing the domain's boundary faces, as rates (volume per unit width per second for
+// one slice, m^2/s; for several, volume per second, m^3/s).
+struct BoundaryExchange {
+  double in = 0.0, out = 0.0;
+};
+
+class SlicedModel {
 public:
-  ProfileModel(const ModelParams& params, std::vector<double> floor);
+  SlicedModel(const ModelParams& params, std::vector<double> floor);
 
   const Grid1D& grid() const { return grid_; }
+  std::size_t slices() const { return ny_; }
+  double slice_width() const { return dy_; }
+  std::size_t cells() const { return grid_.nx * ny_; }
+  std::size_t flux_size() const;
   const ModelParams& params() const { return params_; }
   std::span<const double> floor() const { return floor_; }
   const Flow& flow() const { return flow_; }
   void set_flow(const Flow& flow);
 
-  // Face fluxes q[0..nx] (m^2/s, +x positive) of the profile h for the current flow, limited so
-  // that a step of length dt leaves no cell below the floor (dt <= 0: no limit). Also records
-  // tau, h_s and q in fields().
+  // Face fluxes of the bed h for the current flow, limited so that a step of length dt leaves no
+  // cell below the floor (dt <= 0: no limit). Also records tau, h_s and q in fields().
   void face_fluxes(std::span<const double> h, double dt, std::span<double> q);
-
   // Applies the floor limit of face_fluxes to fluxes evaluated with dt <= 0.
   void limit_fluxes(std::span<const double> h, double dt, std::span<double> q);
-
   // dh/dt (m/s) from face fluxes (physics.md §5.1).
   void tendency(std::span<const double> q, std::span<double> dhdt) const;
+  BoundaryExchange boundary_exchange(std::span<const double> q) const;
 
   // Post-step projection: avalanche relaxation (physics.md §5.2).
-  AvalancheReport relax(std::span<double> h) const;
+  AvalancheReport relax(std::span<double> h);
 
   // The explicit step (s) at which the linearised scheme sits at `fraction` of its stability
-  // limit for the stresses of the last evaluation (see physics/stability.hpp).
+  // limit for the stresses and fluxes of the last evaluation (physics/stability.hpp,
+  // physics/transverse.hpp).
   double stable_step(double fraction) const;
 
   const FluxFields& fields() const { return fields_; }
@@ -65,26 +82,36 @@ public:
   const SaturatedFlux& saturated_flux() const { return q_sat_law_; }
 
 private:
-  // Fluxes for a flow in +x of the profile h over the floor `floor` (both in the flow's frame).
+  bool transverse() const { return ny_ > 1 && params_.slices.transverse != 0; }
+  // Streamwise fluxes of every slice for a flow in +x (h and floor in the flow's frame).
   void fluxes_along_flow(std::span<const double> h, std::span<const double> floor, double dt,
-                         std::span<double> q);
+                         std::span<double> qx);
+  void limit_along_flow(std::span<const double> h, double dt, std::span<double> qx);
+  void limit_transverse(std::span<const double> h, std::span<const double> qx, double dt,
+                        std::span<double> qy);
+  // Mirrors every slice of a cell field, or of the x-faces, in place.
+  void mirror_slices(std::span<double> cells) const;
+  void mirror_slice_faces(std::span<double> faces) const;
 
   ModelParams params_;
   Grid1D grid_;
-  std::vector<double> floor_;
-  std::vector<double> floor_mirrored_;
+  std::size_t ny_;
+  double dy_;
+  std::vector<double> floor_, floor_mirrored_;
   Flow flow_;
   Scales scales_;
   SaturatedFlux q_sat_law_;
   ShearKernel shear_;
   BubbleSettings bubble_;
   SaturationSettings saturation_;
-  AvalancheSettings avalanche_;
-  double radius_per_Qtau_ = 0.0; // spectral radius of the linear operator per unit Q_tau (1/s)
+  TransverseSettings transverse_;
+  Avalanches avalanches_;
+  double radius_per_Qtau_ = 0.0;     // spectral radius of the linear operator per unit Q_tau (1/s)
+  double largest_diffusivity_ = 0.0; // of the last transverse evaluation (m^2/s)
 
   FluxFields fields_;
-  // Work buffers in the flow's frame, allocated once.
-  std::vector<double> h_flow_, surface_, tau_hat_, tau_, q_sat_, cover_;
+  // Work buffers, allocated once.
+  std::vector<double> h_flow_, surface_, tau_hat_, tau_, q_sat_, cover_, flux_cell_, budget_;
   std::vector<unsigned char> in_bubble_;
 };
 

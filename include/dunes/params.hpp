@@ -21,6 +21,16 @@ struct GridParams {
   Boundary boundary = Boundary::periodic;
 };
 
+// The slices of a sliced model (physics.md §6.4, §7): ny rows across the flow, coupled by
+// transverse transport. One slice is the 2D profile model.
+struct SliceParams {
+  std::size_t ny = 1;
+  double width = 0.1;         // m across the flow (dy = width / ny)
+  bool periodic = false;      // periodic in y, or walls
+  int transverse = 0;         // 0: none, 1: linear D dh/dy, 2: flux-proportional (§4.3)
+  double diffusivity = 0.0;   // D of the linear law (m^2/s)
+};
+
 struct GrainParams {
   double diameter = 1.15e-3; // d (m)
   double density = 2500.0;   // rho_p (kg/m^3)
@@ -118,6 +128,7 @@ struct OutputParams {
 
 struct ModelParams {
   GridParams grid;
+  SliceParams slices;
   GrainParams grains;
   FlowParams flow;
   ShearParams shear;

@@ -40,7 +40,7 @@ class Simulation {
 public:
   using Callback = std::function<void(Simulation&)>;
 
-  Simulation(ProfileModel& model, State initial, SimulationSettings settings);
+  Simulation(SlicedModel& model, State initial, SimulationSettings settings);
 
   // The schedule; without one, run() needs run_for() semantics: see run(duration).
   void set_phases(std::vector<Phase> phases);
@@ -60,8 +60,8 @@ public:
   void run(double duration); // one phase with the model's current flow
   void request_stop() { stop_requested_ = true; }
 
-  ProfileModel& model() { return model_; }
-  const ProfileModel& model() const { return model_; }
+  SlicedModel& model() { return model_; }
+  const SlicedModel& model() const { return model_; }
   const State& state() const { return state_; }
   const StepReport& last_step() const { return last_; }
   std::size_t phase() const { return phase_; } // index of the current phase
@@ -83,7 +83,7 @@ private:
   void run_phase();
   void check_finite() const;
 
-  ProfileModel& model_;
+  SlicedModel& model_;
   State state_;
   SimulationSettings settings_;
   ExplicitStepper stepper_;

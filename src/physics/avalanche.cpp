@@ -2,21 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 
 namespace dunes {
 
 namespace {
-
-double steepest(std::span<const double> h, double dx, bool periodic) {
-  const std::size_t n = h.size();
-  double m = 0.0;
-  for (std::size_t i = 0; i + 1 < n; ++i)
-    m = std::max(m, std::abs(h[i + 1] - h[i]));
-  if (periodic)
-    m = std::max(m, std::abs(h[0] - h[n - 1]));
-  return m / dx;
-}
 
 // Brings the pair (a, b) down to the dynamic slope if it is steeper; returns the height moved.
 double exchange(double& ha, double& hb, double floor_a, double floor_b, double limit) {
@@ -39,52 +28,75 @@ double exchange(double& ha, double& hb, double floor_a, double floor_b, double l
 
 } // namespace
 
+Avalanches::Avalanches(const BedLayout& l, const AvalancheSettings& s) : layout_(l), settings_(s) {
+  const std::size_t nx = l.nx, ny = l.ny;
+  const std::size_t x_pairs = l.periodic_x ? nx : nx - 1;
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < x_pairs; ++i)
+      pairs_.push_back({j * nx + i, j * nx + (i + 1) % nx, s.tan_dynamic * l.dx});
+  if (ny > 1) {
+    const std::size_t y_rows = l.periodic_y ? ny : ny - 1;
+    for (std::size_t j = 0; j < y_rows; ++j)
+      for (std::size_t i = 0; i < nx; ++i)
+        pairs_.push_back({j * nx + i, ((j + 1) % ny) * nx + i, s.tan_dynamic * l.dy});
+  }
+  touching_.resize(nx * ny);
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    touching_[pairs_[k].a].push_back(k);
+    touching_[pairs_[k].b].push_back(k);
+  }
+  queued_.assign(pairs_.size(), 0);
+}
+
+double Avalanches::steepest(std::span<const double> h) const {
+  double m = 0.0;
+  for (const Pair& p : pairs_)
+    m = std::max(m, std::abs(h[p.b] - h[p.a]) / (p.limit / settings_.tan_dynamic));
+  return m;
+}
+
+AvalancheReport Avalanches::relax(std::span<double> h, std::span<const double> floor) {
+  AvalancheReport report;
+  report.max_slope = steepest(h);
+  if (report.max_slope <= settings_.tan_static)
+    return report;
+  // Only pairs next to an exchange of the previous sweep can still be too steep, so each sweep
+  // visits those (sorted, so sweeps alternate direction over the same order). Stop when every
+  // slope is within a relative 1e-9 of the dynamic angle.
+  active_.clear();
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    if (std::abs(h[pairs_[k].b] - h[pairs_[k].a]) > pairs_[k].limit)
+      active_.push_back(k);
+  for (report.sweeps = 1; report.sweeps <= settings_.max_sweeps && !active_.empty();
+       ++report.sweeps) {
+    const bool forward = report.sweeps % 2 == 1; // alternate so sand runs down either side
+    next_.clear();
+    for (std::size_t idx = 0; idx < active_.size(); ++idx) {
+      const Pair& p = pairs_[forward ? active_[idx] : active_[active_.size() - 1 - idx]];
+      const double m = exchange(h[p.a], h[p.b], floor[p.a], floor[p.b], p.limit);
+      report.moved += m;
+      if (m <= 1e-9 * p.limit)
+        continue;
+      for (std::size_t cell : {p.a, p.b})
+        for (std::size_t k : touching_[cell])
+          if (!queued_[k]) {
+            queued_[k] = 1;
+            next_.push_back(k);
+          }
+    }
+    for (std::size_t k : next_)
+      queued_[k] = 0;
+    std::sort(next_.begin(), next_.end());
+    active_.swap(next_);
+  }
+  report.max_slope = steepest(h);
+  return report;
+}
+
 AvalancheReport relax_avalanches(std::span<double> h, std::span<const double> floor, double dx,
                                  bool periodic, const AvalancheSettings& s) {
-  AvalancheReport report;
-  const std::size_t n = h.size();
-  report.max_slope = steepest(h, dx, periodic);
-  if (report.max_slope <= s.tan_static)
-    return report;
-  const double limit = s.tan_dynamic * dx;
-  // Stop when every slope is within a relative 1e-9 of the dynamic angle.
-  const double tolerance = 1e-9 * limit;
-  const std::size_t pairs = periodic ? n : n - 1; // pair k joins cells k and k+1 (mod n)
-
-  // Only pairs next to an exchange of the previous sweep can still be too steep, so each sweep
-  // visits those (sorted, so sweeps alternate direction over the same order).
-  std::vector<std::size_t> active, next;
-  std::vector<unsigned char> queued(pairs, 0);
-  for (std::size_t k = 0; k < pairs; ++k)
-    if (std::abs(h[(k + 1) % n] - h[k]) > limit)
-      active.push_back(k);
-  for (report.sweeps = 1; report.sweeps <= s.max_sweeps && !active.empty(); ++report.sweeps) {
-    const bool forward = report.sweeps % 2 == 1; // alternate so sand runs down either side
-    next.clear();
-    for (std::size_t idx = 0; idx < active.size(); ++idx) {
-      const std::size_t k = forward ? active[idx] : active[active.size() - 1 - idx];
-      const std::size_t j = (k + 1) % n;
-      const double m = exchange(h[k], h[j], floor[k], floor[j], limit);
-      report.moved += m;
-      if (m <= tolerance)
-        continue;
-      for (std::size_t d = 0; d < 3; ++d) { // pairs k-1, k, k+1
-        if (!periodic && ((k == 0 && d == 0) || (k + d - 1 >= pairs)))
-          continue;
-        const std::size_t p = (k + pairs + d - 1) % pairs;
-        if (!queued[p]) {
-          queued[p] = 1;
-          next.push_back(p);
-        }
-      }
-    }
-    for (std::size_t p : next)
-      queued[p] = 0;
-    std::sort(next.begin(), next.end());
-    active.swap(next);
-  }
-  report.max_slope = steepest(h, dx, periodic);
-  return report;
+  Avalanches a({h.size(), 1, dx, 0.0, periodic, false}, s);
+  return a.relax(h, floor);
 }
 
 } // namespace dunes

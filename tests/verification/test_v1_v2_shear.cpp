@@ -122,10 +122,10 @@ TEST(V2, ReversedFlowGivesTheMirrorImage) {
   }
   std::vector<double> q(m + 1);
   p.flow.direction = +1;
-  dunes::ProfileModel forward(p, std::vector<double>(m, 0.0));
+  dunes::SlicedModel forward(p, std::vector<double>(m, 0.0));
   forward.face_fluxes(h, 0.0, q);
   p.flow.direction = -1;
-  dunes::ProfileModel reversed(p, std::vector<double>(m, 0.0));
+  dunes::SlicedModel reversed(p, std::vector<double>(m, 0.0));
   reversed.face_fluxes(h, 0.0, q);
   std::vector<double> t(m);
   for (std::size_t i = 0; i < m; ++i) {

@@ -58,7 +58,7 @@ Measured measure(std::size_t n, double length, int mode, SaturationScheme scheme
   const double theta = p.flow.density * 0.05 * 0.05 /
                        ((p.grains.density - p.flow.density) * 9.81 * p.grains.diameter);
   p.transport.threshold_shields = theta / 4.0;
-  ProfileModel model(p, std::vector<double>(n, 0.0));
+  SlicedModel model(p, std::vector<double>(n, 0.0));
   const double dx = length / static_cast<double>(n);
   const double k = 2.0 * std::numbers::pi * mode / length;
   const double a = 1e-6 * p.transport.saturation_length; // a k ~ 1e-6

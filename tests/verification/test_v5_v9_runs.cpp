@@ -43,7 +43,7 @@ struct Counter {
 TEST(V5, MassIsConservedToRoundOffWithBubblesAndAvalanches) {
   const ModelParams p = small_flume();
   InitialBed bed = small_heap(p);
-  ProfileModel model(p, bed.floor);
+  SlicedModel model(p, bed.floor);
   const double v0 = sand_volume(bed.h, bed.floor, model.grid().dx);
   State s;
   s.h = bed.h;
@@ -75,7 +75,7 @@ TEST(V5, OpenDomainAccountsForEverySandGrain) {
   p.grid.boundary = Boundary::open;
   p.flow.influx_fraction = 0.3;
   InitialBed bed = small_heap(p, 0.5);
-  ProfileModel model(p, bed.floor);
+  SlicedModel model(p, bed.floor);
   const double v0 = sand_volume(bed.h, bed.floor, model.grid().dx);
   State s;
   s.h = bed.h;
@@ -97,7 +97,7 @@ TEST(V9, ReversedFlowOnTheMirroredHeapIsTheMirroredRun) {
   auto run = [&](int direction, std::vector<double> h) {
     ModelParams q = p;
     q.flow.direction = direction;
-    ProfileModel model(q, bed.floor);
+    SlicedModel model(q, bed.floor);
     State s;
     s.h = std::move(h);
     SimulationSettings settings;
@@ -124,7 +124,7 @@ TEST(Stability, TheStepBoundKeepsEveryStableModeBounded) {
   for (double ratio : {20.0, 5.0, 1.0, 0.5}) { // L_sat / dx
     ModelParams p = small_flume(256, 1.0);
     p.transport.saturation_length = ratio * p.grid.length / 256.0;
-    ProfileModel model(p, std::vector<double>(256, 0.0));
+    SlicedModel model(p, std::vector<double>(256, 0.0));
     std::vector<double> flat(256, 0.1), q(257);
     model.face_fluxes(flat, 0.0, q);
     const double dt = model.stable_step(1.0);
@@ -164,7 +164,7 @@ TEST(Stability, BeyondTheBoundGridScaleNoiseGrows) {
   // bound is neither violated nor far too loose.
   ModelParams p = small_flume(256, 0.75);
   auto growth = [&](double cfl) {
-    ProfileModel model(p, std::vector<double>(256, 0.0));
+    SlicedModel model(p, std::vector<double>(256, 0.0));
     State s;
     s.h.resize(256);
     unsigned seed = 12345;
@@ -179,7 +179,7 @@ TEST(Stability, BeyondTheBoundGridScaleNoiseGrows) {
       return r;
     };
     const double r0 = roughness(s.h);
-    ExplicitStepper stepper(256);
+    ExplicitStepper stepper(model);
     StepControl control;
     control.cfl = cfl;
     for (int step = 0; step < 300; ++step)

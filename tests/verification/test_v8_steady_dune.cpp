@@ -35,7 +35,7 @@ TEST(V8, SteadyDuneCarriesFluxProportionalToHeightOnItsStoss) {
   init.length = 0.3;
   const Grid1D grid(p.grid.nx, p.grid.length, p.grid.boundary);
   InitialBed bed = make_initial_bed(grid, init, p.grains);
-  ProfileModel model(p, bed.floor);
+  SlicedModel model(p, bed.floor);
   State s;
   s.h = bed.h;
   SimulationSettings settings;

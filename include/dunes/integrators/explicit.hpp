@@ -34,14 +34,14 @@ struct StepReport {
 
 class ExplicitStepper {
 public:
-  explicit ExplicitStepper(std::size_t nx);
+  explicit ExplicitStepper(const SlicedModel& model);
 
   // Advances `state` by one step of at most `dt_limit` seconds (the caller's next event).
-  StepReport step(ProfileModel& model, State& state, const StepControl& control, double dt_limit);
+  StepReport step(SlicedModel& model, State& state, const StepControl& control, double dt_limit);
 
 private:
   // One forward-Euler stage from h_from into h_to with fluxes q (already limited for dt).
-  void euler(const ProfileModel& model, const std::vector<double>& h_from, double dt,
+  void euler(const SlicedModel& model, const std::vector<double>& h_from, double dt,
              std::vector<double>& h_to);
   std::vector<double> q_, dhdt_, h1_, h2_;
 };
