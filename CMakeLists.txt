@@ -65,6 +65,7 @@ add_library(dunes_core
   src/diagnostics/static_fraction.cpp
   src/diagnostics/timescale.cpp
   src/diagnostics/tracker.cpp
+  src/diagnostics/central_slice.cpp
 )
 add_library(dunes::core ALIAS dunes_core)
 target_include_directories(dunes_core PUBLIC

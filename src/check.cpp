@@ -33,14 +33,17 @@ std::string describe_scene(const Scene& scene) {
   out << "L_sat = " << s.saturation_length << " m  (" << s.saturation_length / s.drag_length
       << " L_drag, " << s.saturation_length / grid.dx << " cells)\n";
   out << "dx = " << grid.dx << " m\n";
+  if (m.slices.ny > 1)
+    out << "dy = " << m.slices.width / static_cast<double>(m.slices.ny) << " m (" << m.slices.ny
+        << " slices)\n";
   out << "shields_number = " << s.shields << "  (threshold " << m.transport.threshold_shields
       << ", u*/u_t = " << (s.u_threshold > 0 ? m.flow.u_star / s.u_threshold : 0.0) << ")\n";
   out << "Re_star = " << m.flow.u_star * m.grains.diameter / m.flow.viscosity << "\n";
   out << "tau0 = " << s.tau0 << " Pa, tau_threshold = " << s.tau_threshold << " Pa\n";
   out << "q_sat_flat = " << q0 << " m2/s (bulk volume per unit width)\n";
   // The stability step on a flat bed, from the linearised scheme.
-  SlicedModel model(m, std::vector<double>(grid.nx, 0.0));
-  std::vector<double> flat(grid.nx, 1.0), q(grid.nx + 1);
+  SlicedModel model(m, std::vector<double>(grid.nx * m.slices.ny, 0.0));
+  std::vector<double> flat(model.cells(), 1.0), q(model.flux_size());
   model.face_fluxes(flat, 0.0, q);
   out << "stability_step_flat_bed = " << model.stable_step(1.0) << " s  (SSP-RK3 limit; runs use "
       << scene.params.time.cfl << " of it)\n";

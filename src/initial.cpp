@@ -19,34 +19,56 @@ HeapShape heap_shape(const InitialParams& p, const GrainParams& g) {
   return {2.0 * area / p.length, p.length};
 }
 
-InitialBed make_initial_bed(const Grid1D& grid, const InitialParams& p, const GrainParams& g) {
+ConeShape cone_shape(const InitialParams& p) {
+  if (p.volume <= 0.0)
+    return {p.height, p.radius};
+  if (p.height > 0.0)
+    return {p.height, std::sqrt(3.0 * p.volume / (std::numbers::pi * p.height))};
+  return {3.0 * p.volume / (std::numbers::pi * p.radius * p.radius), p.radius};
+}
+
+namespace {
+// The height a 2D shape adds at x (m): the same in every slice.
+double ridge(const InitialParams& p, const GrainParams& g, double x, double centre) {
+  switch (p.shape) {
+  case InitialShape::heap: {
+    const HeapShape heap = heap_shape(p, g);
+    return std::max(0.0, heap.height * (1.0 - std::abs(x - centre) / (0.5 * heap.length)));
+  }
+  case InitialShape::gaussian: {
+    const double u = (x - centre) / p.length;
+    return p.height * std::exp(-u * u);
+  }
+  case InitialShape::sinusoid:
+    return p.amplitude * std::cos(2.0 * std::numbers::pi * x / p.wavelength);
+  default:
+    return 0.0;
+  }
+}
+} // namespace
+
+InitialBed make_initial_bed(const Grid1D& grid, const InitialParams& p, const GrainParams& g,
+                            std::size_t ny, double width) {
   InitialBed bed;
-  bed.floor.assign(grid.nx, 0.0);
-  bed.h.assign(grid.nx, p.sand_thickness);
+  const std::size_t nx = grid.nx;
+  bed.floor.assign(nx * ny, 0.0);
+  bed.h.assign(nx * ny, p.sand_thickness);
   const double centre = p.centre > 0.0 ? p.centre : 0.5 * grid.length();
-  for (std::size_t i = 0; i < grid.nx; ++i) {
-    const double x = grid.x_centre(i);
-    double extra = 0.0;
-    switch (p.shape) {
-    case InitialShape::flat:
-    case InitialShape::file:
-      break;
-    case InitialShape::heap: {
-      const HeapShape heap = heap_shape(p, g);
-      const double half = 0.5 * heap.length;
-      extra = std::max(0.0, heap.height * (1.0 - std::abs(x - centre) / half));
-      break;
+  const double dy = ny > 1 ? width / static_cast<double>(ny) : 0.0;
+  const double centre_y = p.centre_y > 0.0 ? p.centre_y : 0.5 * width;
+  const ConeShape cone = cone_shape(p);
+  for (std::size_t j = 0; j < ny; ++j) {
+    const double y = (static_cast<double>(j) + 0.5) * dy - centre_y;
+    for (std::size_t i = 0; i < nx; ++i) {
+      const double x = grid.x_centre(i);
+      const double r = std::hypot(x - centre, y);
+      double extra = ridge(p, g, x, centre);
+      if (p.shape == InitialShape::cone)
+        extra = std::max(0.0, cone.height * (1.0 - r / cone.radius));
+      if (p.shape == InitialShape::gaussian_hill)
+        extra = p.height * std::exp(-(r / p.radius) * (r / p.radius));
+      bed.h[j * nx + i] += extra;
     }
-    case InitialShape::gaussian: {
-      const double u = (x - centre) / p.length;
-      extra = p.height * std::exp(-u * u);
-      break;
-    }
-    case InitialShape::sinusoid:
-      extra = p.amplitude * std::cos(2.0 * std::numbers::pi * x / p.wavelength);
-      break;
-    }
-    bed.h[i] += extra;
   }
   return bed;
 }

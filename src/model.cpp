@@ -20,7 +20,8 @@ TransverseSettings transverse_settings(const ModelParams& p, const Scales& s, do
   const double deflection = s.tau0 > 0.0 && p.transport.slope_mu > 0.0
                                 ? s.u_threshold / (p.flow.u_star * p.transport.slope_mu)
                                 : 0.0;
-  return {p.slices.transverse == 2 ? TransverseLaw::flux_proportional : TransverseLaw::linear,
+  return {p.slices.coupling == Coupling::flux_proportional ? TransverseLaw::flux_proportional
+                                                           : TransverseLaw::linear,
           p.slices.diffusivity, deflection, dy, p.slices.periodic};
 }
 } // namespace

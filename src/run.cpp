@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "dunes/diagnostics/central_slice.hpp"
 #include "dunes/diagnostics/timescale.hpp"
 #include "dunes/diagnostics/tracker.hpp"
 #include "dunes/io/output.hpp"
@@ -16,9 +17,10 @@ namespace dunes {
 InitialBed initial_bed(const Scene& scene) {
   const auto& p = scene.params;
   const Grid1D grid(p.model.grid.nx, p.model.grid.length, p.model.grid.boundary);
-  InitialBed bed = make_initial_bed(grid, p.initial, p.model.grains);
+  const auto& sl = p.model.slices;
+  InitialBed bed = make_initial_bed(grid, p.initial, p.model.grains, sl.ny, sl.width);
   if (p.initial.shape == InitialShape::file)
-    bed.h = read_profile(p.initial.file, p.initial.time_index, grid, p.initial.phase).h;
+    bed.h = read_profile(p.initial.file, p.initial.time_index, grid, p.initial.phase, sl.ny).h;
   return bed;
 }
 
@@ -68,7 +70,7 @@ std::vector<FlowPhaseParams> schedule_of(const SceneParams& p) {
 
 std::vector<Phase> phases_of(const std::vector<FlowPhaseParams>& schedule, DuneTracker& tracker,
                              const TrackerSettings& ts, const Grid1D& grid,
-                             std::span<const double> floor) {
+                             std::span<const double> floor, CentralSlice& central) {
   std::vector<Phase> phases;
   for (const auto& sp : schedule) {
     Phase ph;
@@ -82,9 +84,9 @@ std::vector<Phase> phases_of(const std::vector<FlowPhaseParams>& schedule, DuneT
       break;
     case PhaseEnd::duration_tc:
       // t_c of this phase's flow for the dune it starts from.
-      ph.duration = [sp, ts, grid, floor](const Simulation& s) {
-        const DuneShape shape = measure_shape(s.state().h, floor, grid.dx, grid.periodic(),
-                                              sp.direction, ts.edge_height);
+      ph.duration = [sp, ts, grid, floor, &central](const Simulation& s) {
+        const DuneShape shape = measure_shape(central.profile(s.state().h), floor, grid.dx,
+                                              grid.periodic(), sp.direction, ts.edge_height);
         return sp.duration_tc * time_scale_tc(shape.length, ts.density_ratio, ts.diameter,
                                               sp.u_star, ts.u_threshold_tc);
       };
@@ -106,42 +108,54 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   InitialBed bed = initial_bed(scene);
   SlicedModel model(p.model, bed.floor);
   const Grid1D& grid = model.grid();
+  const std::size_t ny = model.slices();
+  const double cell_area = grid.dx * model.slice_width(); // per unit width for one slice
 
   RunSummary summary;
   summary.output_path = options.output_path.empty() ? p.output.file : options.output_path;
-  summary.initial_volume = sand_volume(bed.h, bed.floor, grid.dx);
+  summary.initial_volume = sand_volume(bed.h, bed.floor, cell_area);
   OutputWriter writer(summary.output_path, grid, bed.floor, scene,
-                      {options.command_line, options.overwrite});
+                      {options.command_line, options.overwrite}, ny, p.model.slices.width);
 
+  // Diagnostics follow the central slice (the whole profile for one slice).
   const TrackerSettings ts = tracker_settings(p);
-  DuneTracker tracker(grid, bed.floor, ts);
+  const double centre_y =
+      p.initial.centre_y > 0.0 ? p.initial.centre_y : 0.5 * p.model.slices.width;
+  CentralSlice central(grid.nx, ny, model.slice_width(), centre_y,
+                       p.diagnostics.central_slice_diameters * p.model.grains.diameter);
+  const auto central_floor_view = central.profile(bed.floor);
+  const std::vector<double> central_floor(central_floor_view.begin(), central_floor_view.end());
+  DuneTracker tracker(grid, central_floor, ts);
   State state;
   state.h = std::move(bed.h);
   Simulation sim(model, std::move(state), settings_of(p));
   const auto schedule = schedule_of(p);
-  sim.set_phases(phases_of(schedule, tracker, ts, grid, model.floor()));
+  sim.set_phases(phases_of(schedule, tracker, ts, grid, central_floor, central));
 
   // Diagnostics: a sample on their own schedule, the static fraction after every step.
   sim.on_phase_start([&](Simulation& s) {
-    tracker.begin_phase(s.state().time, s.state().h, s.model().flow(), s.phase());
+    tracker.begin_phase(s.state().time, central.profile(s.state().h), s.model().flow(), s.phase());
   });
-  sim.every_step([&](Simulation& s) { tracker.after_step(s.state().h); });
+  sim.every_step([&](Simulation& s) { tracker.after_step(central.profile(s.state().h)); });
   sim.every(p.diagnostics.every, [&](Simulation& s) {
     if (tracker.samples().empty() || tracker.samples().back().time != s.state().time)
-      tracker.sample(s.state().time, s.state().h);
+      tracker.sample(s.state().time, central.profile(s.state().h));
   });
 
   // Output records; t_over_tc is provisional until the phase's developed length is known.
-  std::vector<double> q(grid.nx + 1), slope(grid.nx);
+  std::vector<double> q(model.flux_size()), slope(model.cells());
   std::vector<std::size_t> record_phase;
   std::vector<double> record_time;
   sim.every(p.output.every, [&](Simulation& s) {
     const auto& st = s.state();
     s.model().face_fluxes(st.h, 0.0, q); // the fields of the state being written
-    slope_angles(st.h, grid.dx, grid.periodic(), slope);
+    for (std::size_t j = 0; j < ny; ++j)
+      slope_angles(std::span(st.h).subspan(j * grid.nx, grid.nx), grid.dx, grid.periodic(),
+                   std::span(slope).subspan(j * grid.nx, grid.nx));
     const auto& f = s.model().fields();
-    const DuneSample& d = tracker.samples().back().time == st.time ? tracker.samples().back()
-                                                                   : tracker.sample(st.time, st.h);
+    const DuneSample& d = tracker.samples().back().time == st.time
+                              ? tracker.samples().back()
+                              : tracker.sample(st.time, central.profile(st.h));
     const double since = st.time - s.phase_start();
     Snapshot snap;
     snap.time = st.time;
@@ -149,7 +163,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
         {"h", st.h}, {"h_flow", f.surface}, {"tau", f.tau}, {"q", f.q}, {"slope_angle", slope}};
     snap.series = {{"flow_direction", s.model().flow().direction},
                    {"u_star", s.model().flow().u_star},
-                   {"sand_volume", sand_volume(st.h, s.model().floor(), grid.dx)},
+                   {"sand_volume", sand_volume(st.h, s.model().floor(), cell_area)},
                    {"sand_in", st.sand_in},
                    {"sand_out", st.sand_out},
                    {"dt", s.last_step().dt},
@@ -219,7 +233,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   summary.end_time = st.time;
   summary.steps = st.steps;
   summary.wall_seconds = sim.wall_seconds();
-  summary.final_volume = sand_volume(st.h, model.floor(), grid.dx);
+  summary.final_volume = sand_volume(st.h, model.floor(), cell_area);
   summary.sand_in = st.sand_in;
   summary.sand_out = st.sand_out;
   const double balance =

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numeric>
 
 #include "dunes/initial.hpp"
@@ -39,4 +40,25 @@ TEST(Initial, ShapesSitOnTheFloor) {
   EXPECT_NEAR(std::accumulate(bed.h.begin(), bed.h.end(), 0.0) / 1000.0, 0.1, 1e-12);
   for (double f : bed.floor)
     EXPECT_EQ(f, 0.0);
+}
+
+TEST(Initial, ConeOnSlicesHoldsItsVolume) {
+  const Grid1D grid(400, 0.4, Boundary::open);
+  InitialParams p;
+  p.shape = InitialShape::cone;
+  p.volume = 7e-7;
+  p.height = 5.4e-3;
+  const ConeShape cone = cone_shape(p);
+  EXPECT_NEAR(M_PI * cone.radius * cone.radius * cone.height / 3.0, 7e-7, 1e-15);
+  const InitialBed bed = make_initial_bed(grid, p, GrainParams{}, 200, 0.1);
+  const double volume = std::accumulate(bed.h.begin(), bed.h.end(), 0.0) * 1e-3 * 0.5e-3;
+  EXPECT_NEAR(volume / 7e-7, 1.0, 0.02);
+  // A 2D shape on slices is the same in every slice.
+  p.shape = InitialShape::heap;
+  p.height = 0.02;
+  p.length = 0.1;
+  p.volume = 0.0;
+  const InitialBed ridge = make_initial_bed(grid, p, GrainParams{}, 3, 0.1);
+  for (std::size_t i = 0; i < 400; ++i)
+    EXPECT_EQ(ridge.h[i], ridge.h[2 * 400 + i]);
 }

@@ -152,6 +152,23 @@ TEST(SceneErrors, ContradictoryOptionsAreExplained) {
   EXPECT_MENTIONS(error_of("[grains]\ndensity = 900\n"), "denser than the fluid");
 }
 
+TEST(SceneErrors, SlicedScenesAreChecked) {
+  EXPECT_MENTIONS(error_of("[initial]\nshape = \"cone\"\nheight = 0.005\nradius = 0.01\n"),
+                  "needs a sliced bed: slices.ny > 1");
+  EXPECT_MENTIONS(error_of("[slices]\nny = 8\n[initial]\nshape = \"cone\"\nvolume = 1e-6\n"),
+                  "exactly one of initial.height and initial.radius");
+  EXPECT_MENTIONS(error_of("[slices]\nny = 8\ncoupling = \"linear\"\n"),
+                  "needs slices.diffusivity > 0");
+  EXPECT_MENTIONS(error_of("[slices]\nny = 8\ndiffusivity = 1e-5\n"),
+                  "only used with slices.coupling = \"linear\"");
+  EXPECT_MENTIONS(error_of("[slices]\nboundary = \"open\"\n"), "one of \"walls\" \"periodic\"");
+  const Scene s = parse_scene("[slices]\nny = 8\nwidth = 0.05\nboundary = \"walls\"\n"
+                              "[initial]\nshape = \"cone\"\nheight = 0.005\nradius = 0.01\n",
+                              "cone.toml");
+  EXPECT_EQ(s.params.model.slices.ny, 8u);
+  EXPECT_FALSE(s.params.model.slices.periodic);
+}
+
 TEST(SceneErrors, ErrorsNameTheLineOfTheOffendingKey) {
   const auto m = error_of("[grid]\nnx = 64\n\n[avalanche]\nstatic_angle_deg = 20\n"
                           "dynamic_angle_deg = 25\n");

@@ -16,10 +16,18 @@ struct InitialBed {
 double heap_cross_section(double mass, double grain_density, double packing, double width);
 
 // Builds the initial bed of a scene: a uniform sand layer plus a triangular heap, a Gaussian
-// hill H exp(-((x - x0)/L)^2), a sinusoid of the given wavelength and amplitude, or a flat bed.
-// Profiles read from a file are handled by io/profile_reader.hpp.
+// ridge H exp(-((x - x0)/L)^2), a sinusoid of the given wavelength and amplitude, or a flat bed,
+// each the same in every slice; on ny > 1 slices of a bed `width` wide also a cone or a round
+// Gaussian hill H exp(-(r/L)^2). Profiles read from a file are handled by io/profile_reader.hpp.
 InitialBed make_initial_bed(const Grid1D& grid, const InitialParams& init,
-                            const GrainParams& grains);
+                            const GrainParams& grains, std::size_t ny = 1, double width = 0.0);
+
+// Height and base radius of a cone from the initial parameters: two of height, radius and
+// volume fix the third.
+struct ConeShape {
+  double height, radius;
+};
+ConeShape cone_shape(const InitialParams& init);
 
 // Height and base length of a symmetric triangular heap from the initial parameters: two of
 // height, length and cross-section (from mass) fix the third.

@@ -82,7 +82,7 @@ public:
   const SaturatedFlux& saturated_flux() const { return q_sat_law_; }
 
 private:
-  bool transverse() const { return ny_ > 1 && params_.slices.transverse != 0; }
+  bool transverse() const { return ny_ > 1 && params_.slices.coupling != Coupling::none; }
   // Streamwise fluxes of every slice for a flow in +x (h and floor in the flow's frame).
   void fluxes_along_flow(std::span<const double> h, std::span<const double> floor, double dt,
                          std::span<double> qx);

@@ -13,7 +13,7 @@ namespace dunes {
 enum class Fluid { water, air };
 enum class TransportLaw { mpm, aeolian };
 enum class SaturationScheme { exponential, implicit_upwind };
-enum class InitialShape { flat, heap, gaussian, sinusoid, file };
+enum class InitialShape { flat, heap, gaussian, sinusoid, file, cone, gaussian_hill };
 
 struct GridParams {
   std::size_t nx = 4096;
@@ -21,14 +21,16 @@ struct GridParams {
   Boundary boundary = Boundary::periodic;
 };
 
+enum class Coupling { none, linear, flux_proportional };
+
 // The slices of a sliced model (physics.md §6.4, §7): ny rows across the flow, coupled by
 // transverse transport. One slice is the 2D profile model.
 struct SliceParams {
   std::size_t ny = 1;
-  double width = 0.1;         // m across the flow (dy = width / ny)
-  bool periodic = false;      // periodic in y, or walls
-  int transverse = 0;         // 0: none, 1: linear D dh/dy, 2: flux-proportional (§4.3)
-  double diffusivity = 0.0;   // D of the linear law (m^2/s)
+  double width = 0.1;   // m across the flow (dy = width / ny)
+  bool periodic = true; // periodic in y, or walls
+  Coupling coupling = Coupling::flux_proportional;
+  double diffusivity = 0.0; // D of the linear law (m^2/s)
 };
 
 struct GrainParams {
@@ -91,6 +93,9 @@ struct InitialParams {
   double mass = 0.0;           // kg (heap); 0 = from height and length
   double channel_width = 0.09; // m, converts a heap's mass into a cross-section
   double centre = 0.0;         // m; 0 = the middle of the domain
+  double centre_y = 0.0;       // m across the flow; 0 = the middle
+  double radius = 0.0;         // cone base radius (m); 0 = from volume and height
+  double volume = 0.0;         // cone volume (m^3, bulk); 0 = from radius and height
   double sand_thickness = 0.0; // uniform sand layer on the floor (m)
   double amplitude = 1e-5;     // sinusoid amplitude (m)
   double wavelength = 0.1;     // sinusoid wavelength (m), must divide a periodic domain
@@ -114,10 +119,11 @@ struct FlowPhaseParams {
 };
 
 struct DiagnosticsParams {
-  double edge_diameters = 1.0;    // sand thinner than this many d is not part of the dune
-  double steady_window_tc = 1.0;  // steady window in t_c
-  double steady_tolerance = 0.02; // relative band of Z/L and L_stoss/L over the window
-  double every = 0.1;             // s between samples
+  double central_slice_diameters = 10.0; // width of the central slice of a sliced bed, in d
+  double edge_diameters = 1.0;           // sand thinner than this many d is not part of the dune
+  double steady_window_tc = 1.0;         // steady window in t_c
+  double steady_tolerance = 0.02;        // relative band of Z/L and L_stoss/L over the window
+  double every = 0.1;                    // s between samples
 };
 
 struct OutputParams {

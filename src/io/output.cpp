@@ -14,11 +14,14 @@
 namespace dunes {
 
 OutputWriter::OutputWriter(const std::string& path, const Grid1D& grid,
-                           std::span<const double> floor, const Scene& scene, const RunInfo& info)
-    : file_(path, info.overwrite ? nc::Mode::overwrite : nc::Mode::create_new) {
+                           std::span<const double> floor, const Scene& scene, const RunInfo& info,
+                           std::size_t ny, double width)
+    : file_(path, info.overwrite ? nc::Mode::overwrite : nc::Mode::create_new), ny_(ny) {
   const int time_dim = file_.define_dimension("time", 0);
   const int x_dim = file_.define_dimension("x", grid.nx);
   const int face_dim = file_.define_dimension("x_face", grid.nx + 1);
+  const bool sliced = ny > 1;
+  const int y_dim = sliced ? file_.define_dimension("y", ny) : -1;
 
   auto coordinate = [&](const char* name, int dim, const char* long_name) {
     const int v = file_.define_variable(name, NC_DOUBLE, {dim});
@@ -37,18 +40,30 @@ OutputWriter::OutputWriter(const std::string& path, const Grid1D& grid,
   file_.put_attribute(time_var_, "long_name",
                       "simulated time since the start of the run "
                       "(the reference date is a stand-in for t = 0)");
-  const int floor_var = file_.define_variable("h_floor", NC_DOUBLE, {x_dim});
+  int y_var = -1;
+  if (sliced) {
+    y_var = file_.define_variable("y", NC_DOUBLE, {y_dim});
+    file_.put_attribute(y_var, "units", "m");
+    file_.put_attribute(y_var, "axis", "Y");
+    file_.put_attribute(y_var, "long_name", "spanwise position of the slices");
+  }
+  const int floor_var = file_.define_variable(
+      "h_floor", NC_DOUBLE, sliced ? std::vector<int>{y_dim, x_dim} : std::vector<int>{x_dim});
   file_.put_attribute(floor_var, "units", "m");
   file_.put_attribute(floor_var, "long_name", "non-erodible floor elevation");
 
   for (const auto& f : output_fields()) {
     std::vector<int> dims{time_dim};
+    if (sliced && f.location != FieldLocation::series)
+      dims.push_back(y_dim);
     if (f.location == FieldLocation::cell)
       dims.push_back(x_dim);
     if (f.location == FieldLocation::face)
       dims.push_back(face_dim);
     const int v = file_.define_variable(std::string(f.name), NC_DOUBLE, dims);
-    file_.put_attribute(v, "units", std::string(f.units));
+    // Sand volumes of a sliced bed are volumes, of a profile volumes per unit width.
+    const bool volume = f.units == "m2" && f.name.starts_with("sand_");
+    file_.put_attribute(v, "units", sliced && volume ? std::string("m3") : std::string(f.units));
     file_.put_attribute(v, "long_name", std::string(f.long_name));
     if (!f.standard_name.empty())
       file_.put_attribute(v, "standard_name", std::string(f.standard_name));
@@ -77,7 +92,17 @@ OutputWriter::OutputWriter(const std::string& path, const Grid1D& grid,
   const std::array<std::size_t, 1> start{0}, n_cells{grid.nx}, n_faces{grid.nx + 1};
   file_.write(x_var, start, n_cells, x.data());
   file_.write(face_var, start, n_faces, xf.data());
-  file_.write(floor_var, start, n_cells, floor.data());
+  if (sliced) {
+    std::vector<double> y(ny);
+    for (std::size_t j = 0; j < ny; ++j)
+      y[j] = (static_cast<double>(j) + 0.5) * width / static_cast<double>(ny);
+    const std::array<std::size_t, 1> n_y{ny};
+    file_.write(y_var, start, n_y, y.data());
+    const std::array<std::size_t, 2> s2{0, 0}, c2{ny, grid.nx};
+    file_.write(floor_var, s2, c2, floor.data());
+  } else {
+    file_.write(floor_var, start, n_cells, floor.data());
+  }
   file_.sync();
 }
 
@@ -105,8 +130,13 @@ void OutputWriter::write(const Snapshot& s) {
                                    [&](const auto& p) { return p.first == name; });
       if (it == s.fields.end())
         throw std::logic_error("snapshot lacks the field " + name);
-      const std::array<std::size_t, 2> count{1, it->second.size()};
-      file_.write(var, start, count, it->second.data());
+      if (ny_ > 1) {
+        const std::array<std::size_t, 3> s3{records_, 0, 0}, c3{1, ny_, it->second.size() / ny_};
+        file_.write(var, s3, c3, it->second.data());
+      } else {
+        const std::array<std::size_t, 2> count{1, it->second.size()};
+        file_.write(var, start, count, it->second.data());
+      }
     }
   }
   ++records_;

@@ -8,7 +8,8 @@
 
 namespace dunes {
 
-ReadProfile read_profile(const std::string& path, long time_index, const Grid1D& grid, long phase) {
+ReadProfile read_profile(const std::string& path, long time_index, const Grid1D& grid, long phase,
+                         std::size_t ny) {
   auto fail = [&](const std::string& why) -> SceneError {
     return SceneError(path + ": initial.file: " + why);
   };
@@ -18,8 +19,12 @@ ReadProfile read_profile(const std::string& path, long time_index, const Grid1D&
       throw fail("needs a variable h and a coordinate x");
     const int h_var = file.variable("h");
     const auto shape = file.variable_shape(h_var);
-    if (shape.empty() || shape.size() > 2)
-      throw fail("h must be h(x) or h(time, x)");
+    if (shape.empty() || shape.size() > 3)
+      throw fail("h must be h(x), h(time, x) or h(time, y, x)");
+    const std::size_t file_ny = shape.size() == 3 ? shape[1] : 1;
+    if (file_ny != 1 && file_ny != ny)
+      throw fail("h has " + std::to_string(file_ny) +
+                 " slices but slices.ny = " + std::to_string(ny));
     const std::size_t nx = shape.back();
     if (nx != grid.nx)
       throw fail("h has " + std::to_string(nx) + " cells but grid.nx = " + std::to_string(grid.nx));
@@ -31,9 +36,12 @@ ReadProfile read_profile(const std::string& path, long time_index, const Grid1D&
       throw fail("its cell size " + std::to_string(dx) +
                  " m differs from grid.length/grid.nx = " + std::to_string(grid.dx) + " m");
     ReadProfile out;
-    out.h.resize(nx);
+    out.h.resize(nx * file_ny);
     if (shape.size() == 1) {
       file.read(h_var, s0, cx, out.h.data());
+      out.h.resize(nx * ny);
+      for (std::size_t j = 1; j < ny; ++j)
+        std::copy(out.h.begin(), out.h.begin() + nx, out.h.begin() + j * nx);
       return out;
     }
     const std::size_t records = shape[0];
@@ -56,8 +64,17 @@ ReadProfile read_profile(const std::string& path, long time_index, const Grid1D&
     if (index >= static_cast<long>(records))
       throw fail("initial.time_index = " + std::to_string(time_index) + " but the file has " +
                  std::to_string(records) + " records");
-    const std::array<std::size_t, 2> start{static_cast<std::size_t>(index), 0}, count{1, nx};
-    file.read(h_var, start, count, out.h.data());
+    if (shape.size() == 3) {
+      const std::array<std::size_t, 3> start{static_cast<std::size_t>(index), 0, 0},
+          count{1, file_ny, nx};
+      file.read(h_var, start, count, out.h.data());
+    } else {
+      const std::array<std::size_t, 2> start{static_cast<std::size_t>(index), 0}, count{1, nx};
+      file.read(h_var, start, count, out.h.data());
+    }
+    out.h.resize(nx * ny);
+    for (std::size_t j = file_ny; j < ny; ++j) // a profile into several slices: repeat it
+      std::copy(out.h.begin(), out.h.begin() + nx, out.h.begin() + j * nx);
     if (file.has_variable("time")) {
       const std::array<std::size_t, 1> ts{static_cast<std::size_t>(index)}, one{1};
       file.read(file.variable("time"), ts, one, &out.time);

@@ -198,6 +198,29 @@ struct Checker {
       if (heap.length >= L)
         contradiction("initial.length", "the heap is longer than the domain");
     }
+    const bool round =
+        init.shape == InitialShape::cone || init.shape == InitialShape::gaussian_hill;
+    if (round && m.slices.ny < 2)
+      contradiction("initial.shape", "a cone or a round hill needs a sliced bed: slices.ny > 1");
+    if (init.shape == InitialShape::cone) {
+      if (init.volume > 0.0) {
+        if (int(given("initial.height")) + int(given("initial.radius")) != 1)
+          contradiction("initial.volume",
+                        "a cone of given volume needs exactly one of initial.height and "
+                        "initial.radius");
+      } else if (!(init.height > 0.0 && init.radius > 0.0)) {
+        contradiction("initial.radius",
+                      "a cone needs a height and a radius > 0, or a volume with one of them");
+      }
+    }
+    if (init.shape == InitialShape::gaussian_hill && !(init.radius > 0.0 && init.height > 0.0))
+      contradiction("initial.radius", "a round Gaussian hill needs a radius and a height > 0");
+    if (m.slices.coupling == Coupling::linear && !(m.slices.diffusivity > 0.0))
+      contradiction("slices.coupling", "the linear coupling needs slices.diffusivity > 0");
+    if (m.slices.coupling != Coupling::linear && given("slices.diffusivity"))
+      contradiction("slices.diffusivity", "is only used with slices.coupling = \"linear\"");
+    if (init.centre_y > m.slices.width)
+      contradiction("initial.centre_y", "lies outside the domain [0, slices.width]");
     if (init.shape == InitialShape::gaussian && !(init.length > 0.0))
       contradiction("initial.length", "a Gaussian hill needs a width > 0");
     if (init.shape == InitialShape::sinusoid && m.grid.boundary == Boundary::periodic) {

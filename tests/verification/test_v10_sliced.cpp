@@ -21,7 +21,7 @@ ModelParams sliced(std::size_t nx, double length, std::size_t ny, double width, 
   ModelParams p;
   p.grid = {nx, length, Boundary::periodic};
   p.flow.u_star = 0.103;
-  p.slices = {ny, width, false, law, 1e-5};
+  p.slices = {ny, width, false, static_cast<Coupling>(law), 1e-5};
   return p;
 }
 } // namespace

@@ -25,9 +25,10 @@ double step_error(SaturationScheme scheme, std::size_t n, double dx, double L) {
 } // namespace
 
 TEST(V3, ExponentialIntegratorIsExactForPiecewiseConstantSaturation) {
-  std::printf("V3: exponential integrator, max relative error %.2e (dx = L/25), %.2e (dx = L/2.5)\n",
-              step_error(SaturationScheme::exponential, 400, 0.5e-3, 12.65e-3),
-              step_error(SaturationScheme::exponential, 40, 5e-3, 12.65e-3));
+  std::printf(
+      "V3: exponential integrator, max relative error %.2e (dx = L/25), %.2e (dx = L/2.5)\n",
+      step_error(SaturationScheme::exponential, 400, 0.5e-3, 12.65e-3),
+      step_error(SaturationScheme::exponential, 40, 5e-3, 12.65e-3));
   EXPECT_LT(step_error(SaturationScheme::exponential, 400, 0.5e-3, 12.65e-3), 1e-14);
   EXPECT_LT(step_error(SaturationScheme::exponential, 40, 5e-3, 12.65e-3), 1e-14);
 }

@@ -29,8 +29,9 @@ struct RunInfo {
 
 class OutputWriter {
 public:
+  // ny > 1 slices of a bed `width` wide add a dimension y: fields become (time, y, x).
   OutputWriter(const std::string& path, const Grid1D& grid, std::span<const double> floor,
-               const Scene& scene, const RunInfo& info);
+               const Scene& scene, const RunInfo& info, std::size_t ny = 1, double width = 0.0);
   void write(const Snapshot& s);
   // Replaces the values of a series from record `first` on (e.g. t_over_tc once t_c is known).
   void rewrite_series(std::string_view name, std::size_t first, std::span<const double> values);
@@ -45,6 +46,7 @@ private:
   int time_var_ = -1;
   std::vector<std::pair<std::string, int>> vars_;
   std::size_t records_ = 0;
+  std::size_t ny_ = 1;
 };
 
 } // namespace dunes

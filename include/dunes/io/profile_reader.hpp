@@ -16,7 +16,9 @@ struct ReadProfile {
 // Reads record `time_index` (-1: the last) of h from `path`, or with phase > 0 the last record of
 // that flow phase (the `phase` series of a dunes output), and checks that its grid matches: the
 // same number of cells and the same spacing. Errors name the file and initial.file.
+// A sliced file (h(time, y, x)) must have `ny` slices; a profile read into ny > 1 slices is
+// repeated in every slice.
 ReadProfile read_profile(const std::string& path, long time_index, const Grid1D& grid,
-                         long phase = 0);
+                         long phase = 0, std::size_t ny = 1);
 
 } // namespace dunes
