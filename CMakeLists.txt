@@ -66,6 +66,7 @@ add_library(dunes_core
   src/diagnostics/timescale.cpp
   src/diagnostics/tracker.cpp
   src/diagnostics/central_slice.cpp
+  src/diagnostics/horns.cpp
 )
 add_library(dunes::core ALIAS dunes_core)
 target_include_directories(dunes_core PUBLIC

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "dunes/diagnostics/central_slice.hpp"
+#include "dunes/diagnostics/horns.hpp"
 #include "dunes/diagnostics/timescale.hpp"
 #include "dunes/diagnostics/tracker.hpp"
 #include "dunes/io/output.hpp"
@@ -137,9 +138,21 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     tracker.begin_phase(s.state().time, central.profile(s.state().h), s.model().flow(), s.phase());
   });
   sim.every_step([&](Simulation& s) { tracker.after_step(central.profile(s.state().h)); });
+  // A sliced bed also reports its planform; the horn length has its own plateau per phase.
+  auto planform = [&](const Simulation& s) {
+    return measure_planform(s.state().h, model.floor(), grid.nx, grid.dx, model.slice_width(),
+                            s.model().flow().direction != 0 ? s.model().flow().direction : 1,
+                            ts.edge_height);
+  };
+  std::vector<double> horn_times;
+  std::vector<std::vector<double>> horn_series(1);
   sim.every(p.diagnostics.every, [&](Simulation& s) {
     if (tracker.samples().empty() || tracker.samples().back().time != s.state().time)
       tracker.sample(s.state().time, central.profile(s.state().h));
+    if (ny > 1) {
+      horn_times.push_back(s.state().time);
+      horn_series[0].push_back(planform(s).horn_mean);
+    }
   });
 
   // Output records; t_over_tc is provisional until the phase's developed length is known.
@@ -182,6 +195,13 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
                    {"turnover_time", d.turnover},
                    {"static_fraction_never_eroded", d.never_eroded},
                    {"static_fraction_overlap", d.overlap}};
+    if (ny > 1) {
+      const Planform pf = planform(s);
+      const double L_drag = p.model.grains.density / p.model.flow.density * p.model.grains.diameter;
+      snap.series.insert(snap.series.end(), {{"horn_length", pf.horn_mean},
+                                             {"horn_length_over_Ldrag", pf.horn_mean / L_drag},
+                                             {"dune_width", pf.width}});
+    }
     writer.write(snap);
     record_phase.push_back(s.phase());
     record_time.push_back(st.time);
@@ -214,6 +234,13 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
                                       {"static_fraction_never_eroded", ps.developed.never_eroded},
                                       {"static_fraction_overlap", ps.developed.overlap}})
       writer.put_global(key + name, value);
+    if (ny > 1) { // T from the horn length's plateau, with the window and band of the tracker
+      const auto horns = find_plateau(
+          horn_times, horn_series,
+          {p.diagnostics.steady_window_tc * ps.t_c, p.diagnostics.steady_tolerance}, ps.start);
+      writer.put_global(key + "development_time_horns", horns ? horns->start - ps.start : NAN);
+      writer.put_global(key + "horn_length", horn_series[0].empty() ? NAN : horn_series[0].back());
+    }
   });
 
   double planned = 0.0;
