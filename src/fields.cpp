@@ -13,7 +13,9 @@ constexpr std::array fields{
     FieldInfo{"h_flow", "m", "surface seen by the flow: bed or separation-bubble envelope",
               FieldLocation::cell},
     FieldInfo{"tau", "Pa", "bed shear stress", FieldLocation::cell},
-    FieldInfo{"q", "m2 s-1", "sand flux per unit width, bulk volume, positive along +x",
+    FieldInfo{"q", "m2 s-1",
+              "sand flux per unit width, bulk volume, positive along +x (of the recorded state, "
+              "before a step's floor limit)",
               FieldLocation::face},
     FieldInfo{"flow_direction", "1", "flow direction sign s_f (+1 along +x, -1, 0 stopped)",
               FieldLocation::series},

@@ -58,6 +58,8 @@ std::size_t SlicedModel::flux_size() const {
 
 void SlicedModel::set_flow(const Flow& flow) {
   flow_ = flow;
+  if (flow.direction != 0)
+    last_direction_ = flow.direction;
   ModelParams now = params_;
   now.flow.u_star = flow.u_star;
   scales_ = derive_scales(params_, flow.u_star);
@@ -249,7 +251,7 @@ BoundaryExchange SlicedModel::boundary_exchange(std::span<const double> q) const
 AvalancheReport SlicedModel::relax(std::span<double> h) {
   if (!params_.avalanche.enabled)
     return {};
-  if (flow_.direction >= 0)
+  if (last_direction_ > 0)
     return avalanches_.relax(h, floor_);
   // In the flow's frame, so that a reversed run stays the exact mirror of a forward one.
   mirror_slices(h);

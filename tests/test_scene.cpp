@@ -150,6 +150,12 @@ TEST(SceneErrors, ContradictoryOptionsAreExplained) {
   EXPECT_MENTIONS(error_of("[initial]\nfile = \"x.nc\"\n"), "only read with initial.shape");
   EXPECT_MENTIONS(error_of("[grid]\nlength = 0.3\n"), "longer than the domain");
   EXPECT_MENTIONS(error_of("[grains]\ndensity = 900\n"), "denser than the fluid");
+  EXPECT_MENTIONS(error_of("[[flow.phase]]\nduration = 100\n[[flow.phase]]\nend_time = 50\n"),
+                  "must come after the end of the previous phase (100.0 s)");
+  EXPECT_MENTIONS(error_of("[[flow.phase]]\ndirection = 1\n"), "give exactly one end");
+  EXPECT_MENTIONS(error_of("[[flow.phase]]\nsteady = true\n"), "needs max_duration");
+  EXPECT_MENTIONS(error_of("[flow]\ndirection = -1\n[[flow.phase]]\nduration = 5\n"),
+                  "set each phase's direction there");
 }
 
 TEST(SceneErrors, SlicedScenesAreChecked) {

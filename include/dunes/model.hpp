@@ -99,6 +99,7 @@ private:
   double dy_;
   std::vector<double> floor_, floor_mirrored_;
   Flow flow_;
+  int last_direction_ = 1; // of the last moving flow: the frame of a stopped phase's avalanches
   Scales scales_;
   SaturatedFlux q_sat_law_;
   ShearKernel shear_;

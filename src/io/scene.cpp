@@ -168,14 +168,23 @@ struct Checker {
       if (given("time.duration"))
         contradiction("time.duration",
                       "the scene has a [[flow.phase]] schedule; each phase has its own end");
-      double previous_end = 0.0;
+      // Ends known before the run (durations and end times) must follow one another.
+      double known_end = 0.0;
+      bool known = true;
       for (std::size_t k = 0; k < p.schedule.size(); ++k) {
         const auto& phase = p.schedule[k];
         if (phase.end == PhaseEnd::end_time) {
-          if (phase.end_time <= previous_end)
+          if (known && phase.end_time <= known_end)
             throw SceneError(scene.source + ": [[flow.phase]] #" + std::to_string(k + 1) +
-                             ": end_time must come after the end of the previous phase");
-          previous_end = phase.end_time;
+                             ": end_time = " + format_value(phase.end_time) +
+                             " s must come after the end of the previous phase (" +
+                             format_value(known_end) + " s)");
+          known_end = phase.end_time;
+          known = true;
+        } else if (phase.end == PhaseEnd::duration) {
+          known_end += phase.duration;
+        } else {
+          known = false; // a steady or t_c-long phase: its end is known only when it comes
         }
       }
     }

@@ -88,8 +88,8 @@ std::size_t separation_envelope(std::span<const double> h, double dx, bool perio
         break;
       const double top = base + cubic(xi);
       if (top <= h[j])
-        break; // the cubic cuts the bed: the bubble ends here
-      surface[j] = top;
+        break;                                // the cubic cuts the bed: the bubble ends here
+      surface[j] = std::max(surface[j], top); // bubbles may overlap across a ring's seam
       in_bubble[j] = 1;
     }
   }

@@ -27,8 +27,11 @@ ShearKernel::ShearKernel(std::size_t nx, double dx, bool periodic, double A, dou
   real_ = static_cast<double*>(fftw_malloc(sizeof(double) * n_fft_ * rows_));
   spectrum_ =
       reinterpret_cast<std::complex<double>*>(fftw_malloc(sizeof(fftw_complex) * n_modes * rows_));
-  if (!real_ || !spectrum_)
+  if (!real_ || !spectrum_) {
+    fftw_free(real_);
+    fftw_free(spectrum_);
     throw std::bad_alloc();
+  }
   const int n = static_cast<int>(n_fft_);
   const int modes = static_cast<int>(n_modes);
   const int howmany = static_cast<int>(rows_);
@@ -39,8 +42,15 @@ ShearKernel::ShearKernel(std::size_t nx, double dx, bool periodic, double A, dou
       fftw_plan_many_dft_r2c(1, &n, howmany, real_, nullptr, 1, n, spec, nullptr, 1, modes, flags);
   backward_ =
       fftw_plan_many_dft_c2r(1, &n, howmany, spec, nullptr, 1, modes, real_, nullptr, 1, n, flags);
-  if (!forward_ || !backward_)
+  if (!forward_ || !backward_) {
+    if (forward_)
+      fftw_destroy_plan(static_cast<fftw_plan>(forward_));
+    if (backward_)
+      fftw_destroy_plan(static_cast<fftw_plan>(backward_));
+    fftw_free(real_);
+    fftw_free(spectrum_);
     throw std::runtime_error("FFTW could not plan the shear transform");
+  }
 
   // FFTW's forward transform has the e^{-ikx} sign, so the spectrum is n_fft times the
   // coefficient of e^{+ikx} of physics.md's convention; the 1/n_fft goes into the symbol.

@@ -118,6 +118,30 @@ TEST(V9, ReversedFlowOnTheMirroredHeapIsTheMirroredRun) {
   EXPECT_LE(worst, 1e-12);
 }
 
+TEST(V9, MirrorSymmetryHoldsThroughAStoppedPhase) {
+  // A stopped phase relaxes avalanches in the frame of the last moving flow, so a reversed
+  // schedule stays the exact mirror of the forward one.
+  ModelParams p = small_flume(256, 1.0);
+  InitialBed bed = small_heap(p, 0.35);
+  auto run = [&](int direction, std::vector<double> h) {
+    SlicedModel model(p, bed.floor);
+    State s;
+    s.h = std::move(h);
+    Simulation sim(model, s, {});
+    auto lasting = [](double d) { return [d](const Simulation&) { return d; }; };
+    sim.set_phases(
+        {Phase{{0.103, direction}, lasting(2.0), {}}, Phase{{0.103, 0}, lasting(1.0), {}}});
+    sim.run();
+    return sim.state().h;
+  };
+  std::vector<double> mirrored = bed.h;
+  mirror_cells(mirrored);
+  const auto forward = run(+1, bed.h);
+  auto reversed = run(-1, mirrored);
+  mirror_cells(reversed);
+  EXPECT_EQ(forward, reversed);
+}
+
 TEST(Stability, TheStepBoundKeepsEveryStableModeBounded) {
   // The bound dt = cfl sqrt(3) / max|omega|: every mode with Im(omega) <= 0 of the discrete
   // operator must have an SSP-RK3 amplification of at most 1 at cfl = 1.
