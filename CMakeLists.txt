@@ -40,6 +40,7 @@ add_library(dunes_core
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   src/grid.cpp
   src/physics/shear.cpp
+  src/physics/shear2d.cpp
   src/physics/bubble.cpp
   src/physics/transport.cpp
   src/physics/saturation.cpp

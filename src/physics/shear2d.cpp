@@ -1,0 +1,114 @@
+#include "dunes/physics/shear2d.hpp"
+
+#include <fftw3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace dunes {
+
+namespace {
+std::size_t padded(std::size_t nx, bool periodic) {
+  if (periodic)
+    return nx;
+  std::size_t n = 1;
+  while (n < 2 * nx)
+    n <<= 1;
+  return n;
+}
+} // namespace
+
+ShearKernel2D::ShearKernel2D(std::size_t nx, std::size_t ny, double dx, double dy, bool periodic_x,
+                             double A, double B, bool measure_plans)
+    : nx_(nx), ny_(ny), n_fft_x_(padded(nx, periodic_x)), periodic_(periodic_x) {
+  const std::size_t modes_x = n_fft_x_ / 2 + 1, n_spec = ny * modes_x;
+  real_ = fftw_alloc_real(ny * n_fft_x_);
+  spectrum_ = reinterpret_cast<std::complex<double>*>(fftw_alloc_complex(n_spec));
+  spectrum_y_ = reinterpret_cast<std::complex<double>*>(fftw_alloc_complex(n_spec));
+  const unsigned flags = measure_plans ? FFTW_MEASURE : FFTW_ESTIMATE;
+  const int n0 = static_cast<int>(ny), n1 = static_cast<int>(n_fft_x_);
+  if (real_ && spectrum_ && spectrum_y_) {
+    auto* s = reinterpret_cast<fftw_complex*>(spectrum_);
+    auto* sy = reinterpret_cast<fftw_complex*>(spectrum_y_);
+    forward_ = fftw_plan_dft_r2c_2d(n0, n1, real_, s, flags);
+    backward_ = fftw_plan_dft_c2r_2d(n0, n1, s, real_, flags);
+    backward_y_ = fftw_plan_dft_c2r_2d(n0, n1, sy, real_, flags);
+  }
+  if (!forward_ || !backward_ || !backward_y_) {
+    for (void* p : {forward_, backward_, backward_y_})
+      if (p)
+        fftw_destroy_plan(static_cast<fftw_plan>(p));
+    fftw_free(real_);
+    fftw_free(spectrum_);
+    fftw_free(spectrum_y_);
+    throw std::runtime_error("FFTW could not plan the 2D shear transform");
+  }
+  // FFTW's e^{-ikx} forward sign: the 1/(ny n_fft) normalisation goes into the symbols.
+  const double norm = 1.0 / static_cast<double>(ny * n_fft_x_);
+  const double dkx = 2.0 * std::numbers::pi / (static_cast<double>(n_fft_x_) * dx);
+  const double dky = 2.0 * std::numbers::pi / (static_cast<double>(ny) * dy);
+  symbol_x_.resize(n_spec);
+  symbol_y_.resize(n_spec);
+  for (std::size_t j = 0; j < ny; ++j) {
+    const long mj = j <= ny / 2 ? long(j) : long(j) - long(ny); // signed y wavenumber index
+    const double ky = dky * static_cast<double>(mj);
+    for (std::size_t m = 0; m < modes_x; ++m) {
+      const double kx = dkx * static_cast<double>(m); // >= 0: the r2c half spectrum
+      const double k = std::hypot(kx, ky);
+      std::complex<double> sx = 0.0, sy = 0.0;
+      if (k > 0.0) {
+        const std::complex<double> c = A * std::complex<double>(1.0, kx > 0.0 ? B : 0.0);
+        sx = c * kx * kx / k;
+        sy = 0.5 * c * kx * ky / k;
+      }
+      symbol_x_[j * modes_x + m] = sx * norm;
+      symbol_y_[j * modes_x + m] = sy * norm;
+    }
+  }
+}
+
+ShearKernel2D::~ShearKernel2D() {
+  for (void* p : {forward_, backward_, backward_y_})
+    fftw_destroy_plan(static_cast<fftw_plan>(p));
+  fftw_free(real_);
+  fftw_free(spectrum_);
+  fftw_free(spectrum_y_);
+}
+
+void ShearKernel2D::perturbation(std::span<const double> surface, std::span<double> tx,
+                                 std::span<double> ty) {
+  const std::size_t n = nx_ * ny_;
+  if (surface.size() != n || tx.size() != n || ty.size() != n)
+    throw std::invalid_argument("ShearKernel2D: field size differs from the grid");
+  double level = 0.0;
+  if (periodic_) {
+    for (double h : surface)
+      level += h;
+    level /= static_cast<double>(n);
+  } else { // the mean of the rows' two ends
+    for (std::size_t j = 0; j < ny_; ++j)
+      level += surface[j * nx_] + surface[j * nx_ + nx_ - 1];
+    level /= static_cast<double>(2 * ny_);
+  }
+  for (std::size_t j = 0; j < ny_; ++j) {
+    double* row = real_ + j * n_fft_x_;
+    for (std::size_t i = 0; i < nx_; ++i)
+      row[i] = surface[j * nx_ + i] - level;
+    std::fill(row + nx_, row + n_fft_x_, 0.0);
+  }
+  fftw_execute(static_cast<fftw_plan>(forward_));
+  for (std::size_t k = 0; k < symbol_x_.size(); ++k) {
+    spectrum_y_[k] = spectrum_[k] * symbol_y_[k];
+    spectrum_[k] *= symbol_x_[k];
+  }
+  fftw_execute(static_cast<fftw_plan>(backward_));
+  for (std::size_t j = 0; j < ny_; ++j)
+    std::copy(real_ + j * n_fft_x_, real_ + j * n_fft_x_ + nx_, tx.begin() + j * nx_);
+  fftw_execute(static_cast<fftw_plan>(backward_y_));
+  for (std::size_t j = 0; j < ny_; ++j)
+    std::copy(real_ + j * n_fft_x_, real_ + j * n_fft_x_ + nx_, ty.begin() + j * nx_);
+}
+
+} // namespace dunes
