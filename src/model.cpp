@@ -49,6 +49,16 @@ SlicedModel::SlicedModel(const ModelParams& params, std::vector<double> floor)
   for (auto* v : {&h_flow_, &surface_, &tau_hat_, &tau_, &q_sat_, &cover_, &flux_cell_, &budget_})
     v->assign(n, 0.0);
   in_bubble_.assign(n, 0);
+  if (full()) {
+    shear2d_ = std::make_unique<ShearKernel2D>(grid_.nx, ny_, grid_.dx, dy_, grid_.periodic(),
+                                               params.shear.A, params.shear.B);
+    tau_hat_y_.assign(n, 0.0);
+    deflection_.assign(n, 0.0);
+    q_sat_y_.assign(n, 0.0);
+    q_y_faces_.assign(ny_ * (grid_.nx + 1), 0.0);
+    // The signed y component relaxes without the floor's erosion ramp (it never erodes).
+    unlimited_cover_.assign(grid_.nx, std::numeric_limits<double>::infinity());
+  }
   set_flow({params.flow.u_star, params.flow.direction});
 }
 
@@ -109,6 +119,8 @@ void SlicedModel::face_fluxes(std::span<const double> h, double dt, std::span<do
     std::copy(surface_.begin(), surface_.end(), fields_.surface.begin());
     mirror_slices(fields_.tau);
     mirror_slices(fields_.surface);
+    if (full())
+      mirror_slices(deflection_); // into the lab frame (y is not mirrored)
   }
   std::copy(qx.begin(), qx.end(), fields_.q.begin());
   if (!transverse())
@@ -121,8 +133,15 @@ void SlicedModel::face_fluxes(std::span<const double> h, double dt, std::span<do
       flux_cell_[j * nx + i] =
           0.5 * (std::abs(qx[j * (nx + 1) + i]) + std::abs(qx[j * (nx + 1) + i + 1]));
   const auto qy = q.subspan(nxf);
-  transverse_fluxes(h, flux_cell_, nx, transverse_, qy);
-  largest_diffusivity_ = largest_diffusivity(flux_cell_, transverse_);
+  if (params_.slices.coupling != Coupling::none) {
+    transverse_fluxes(h, flux_cell_, nx, transverse_, qy);
+    largest_diffusivity_ = largest_diffusivity(flux_cell_, transverse_);
+  } else {
+    std::fill(qy.begin(), qy.end(), 0.0);
+    largest_diffusivity_ = 0.0;
+  }
+  if (full())
+    add_deflected_flux(qy);
   if (dt > 0.0)
     limit_transverse(h, qx, dt, qy);
 }
@@ -144,8 +163,20 @@ void SlicedModel::fluxes_along_flow(std::span<const double> h, std::span<const d
     std::copy(h.begin(), h.end(), surface_.begin());
     std::fill(in_bubble_.begin(), in_bubble_.end(), 0);
   }
-  shear_.perturbation(surface_, tau_hat_);
-  total_shear_stress(scales_.tau0, tau_hat_, in_bubble_, tau_);
+  if (full()) {
+    // §2.4: both components; the stress magnitude drives transport along the stress vector.
+    shear2d_->perturbation(surface_, tau_hat_, tau_hat_y_);
+    for (std::size_t c = 0; c < cells(); ++c) {
+      const double tx = scales_.tau0 * (1.0 + tau_hat_[c]), ty = scales_.tau0 * tau_hat_y_[c];
+      const bool moving = !in_bubble_[c] && tx > 0.0;
+      tau_[c] = moving ? std::hypot(tx, ty) : 0.0;
+      // sin of the stress's angle to x: bounded where tau_x is small (the lee), where tan is not
+      deflection_[c] = moving ? ty / tau_[c] : 0.0;
+    }
+  } else {
+    shear_.perturbation(surface_, tau_hat_);
+    total_shear_stress(scales_.tau0, tau_hat_, in_bubble_, tau_);
+  }
 
   // §4.2-4.3: saturated flux with the slope of the bed along the flow; §4.1, §4.4: relaxation
   // towards saturation along the flow, slice by slice.
@@ -155,10 +186,21 @@ void SlicedModel::fluxes_along_flow(std::span<const double> h, std::span<const d
     for (std::size_t i = 0; i < nx; ++i) {
       const std::size_t c = j * nx + i;
       q_sat_[c] = q_sat_law_(tau_[c], bed_slope(row, i, dx, periodic));
+      if (full()) { // a flux along the stress vector: both components relax over L_sat
+        q_sat_y_[c] = q_sat_[c] * deflection_[c];
+        q_sat_[c] *= std::sqrt(1.0 - deflection_[c] * deflection_[c]);
+      }
       cover_[c] = h[c] - floor[c];
     }
     relax_flux(std::span(q_sat_).subspan(j * nx, nx), std::span(cover_).subspan(j * nx, nx),
                saturation_, periodic, influx, qx.subspan(j * (nx + 1), nx + 1));
+    if (full()) { // the y component, relaxed along the flow; its value at cells feeds the y-faces
+      const auto faces = std::span(q_y_faces_).subspan(j * (nx + 1), nx + 1);
+      relax_flux(std::span(q_sat_y_).subspan(j * nx, nx), unlimited_cover_, saturation_, periodic,
+                 0.0, faces);
+      for (std::size_t i = 0; i < nx; ++i)
+        deflection_[j * nx + i] = 0.5 * (faces[i] + faces[i + 1]);
+    }
   }
   if (dt > 0.0)
     limit_along_flow(h, dt, qx);
@@ -173,6 +215,23 @@ void SlicedModel::limit_along_flow(std::span<const double> h, double dt, std::sp
   for (std::size_t j = 0; j < ny_; ++j)
     limit_to_sand_cover(qx.subspan(j * (nx + 1), nx + 1), std::span(cover_).subspan(j * nx, nx),
                         grid_.dx, dt, grid_.periodic());
+}
+
+void SlicedModel::add_deflected_flux(std::span<double> qy) const {
+  // q_y at cells (the relaxed y component of the flux along the stress, held in deflection_
+  // after the sweep), put on the y-faces by flux-vector splitting: a face
+  // takes what flows towards it from either side (the donor's value), so it stays upwind.
+  const std::size_t nx = grid_.nx;
+  auto value = [&](std::size_t j, std::size_t i) { return deflection_[j * nx + i]; };
+  for (std::size_t j = 1; j < ny_; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      qy[j * nx + i] += std::max(value(j - 1, i), 0.0) + std::min(value(j, i), 0.0);
+  if (params_.slices.periodic)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const double wrap = std::max(value(ny_ - 1, i), 0.0) + std::min(value(0, i), 0.0);
+      qy[i] += wrap;
+      qy[ny_ * nx + i] += wrap;
+    }
 }
 
 void SlicedModel::limit_transverse(std::span<const double> h, std::span<const double> qx, double dt,
@@ -269,6 +328,8 @@ double SlicedModel::stable_step(double fraction) const {
   // Streamwise modes fill a half-disc of this radius; transverse ones add at most 4 D / dy^2
   // along the negative real axis, so the sum stays in the half-disc of the summed radius.
   double radius = scales_.tau0 * steepest_response * radius_per_Qtau_;
+  if (full()) // the stress-deflected y flux is relaxed along x like q_x: bounded by dx/dy times
+    radius *= 1.0 + grid_.dx / dy_;
   if (transverse())
     radius += 4.0 * largest_diffusivity_ / (dy_ * dy_);
   if (radius <= 0.0)

@@ -9,10 +9,14 @@
 // the same kernels and mirroring the results back (physics.md §2.1, §10.6), which makes a
 // reversed run the exact mirror image of a forward one.
 //
+// With `slices.shear = "full"` the stress comes from the 2D kernel of §2.4 instead (tau_x and
+// tau_y), the saturated flux follows the stress vector, and its y part rides on the y-faces.
+//
 // Layout: cells row-major, slice j holds cells [j nx, (j+1) nx). The flux vector holds the
 // x-faces of every slice (ny x (nx+1), +x positive), then, with transverse transport, the
 // y-faces ((ny+1) x nx, +y positive).
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -22,6 +26,7 @@
 #include "dunes/physics/bubble.hpp"
 #include "dunes/physics/saturation.hpp"
 #include "dunes/physics/shear.hpp"
+#include "dunes/physics/shear2d.hpp"
 #include "dunes/physics/transport.hpp"
 #include "dunes/physics/transverse.hpp"
 
@@ -82,11 +87,15 @@ public:
   const SaturatedFlux& saturated_flux() const { return q_sat_law_; }
 
 private:
-  bool transverse() const { return ny_ > 1 && params_.slices.coupling != Coupling::none; }
+  bool full() const { return ny_ > 1 && params_.slices.full_shear; }
+  bool transverse() const {
+    return ny_ > 1 && (params_.slices.coupling != Coupling::none || full());
+  }
   // Streamwise fluxes of every slice for a flow in +x (h and floor in the flow's frame).
   void fluxes_along_flow(std::span<const double> h, std::span<const double> floor, double dt,
                          std::span<double> qx);
   void limit_along_flow(std::span<const double> h, double dt, std::span<double> qx);
+  void add_deflected_flux(std::span<double> qy) const;
   void limit_transverse(std::span<const double> h, std::span<const double> qx, double dt,
                         std::span<double> qy);
   // Mirrors every slice of a cell field, or of the x-faces, in place.
@@ -103,6 +112,7 @@ private:
   Scales scales_;
   SaturatedFlux q_sat_law_;
   ShearKernel shear_;
+  std::unique_ptr<ShearKernel2D> shear2d_; // the full 3D kernel, when chosen
   BubbleSettings bubble_;
   SaturationSettings saturation_;
   TransverseSettings transverse_;
@@ -113,6 +123,9 @@ private:
   FluxFields fields_;
   // Work buffers, allocated once.
   std::vector<double> h_flow_, surface_, tau_hat_, tau_, q_sat_, cover_, flux_cell_, budget_;
+  // Full 3D: tau_hat_y; sin of the stress angle, then the relaxed y flux at cells; q_s,y; the y
+  // flux on x-faces; and a cover that never limits.
+  std::vector<double> tau_hat_y_, deflection_, q_sat_y_, q_y_faces_, unlimited_cover_;
   std::vector<unsigned char> in_bubble_;
 };
 

@@ -31,6 +31,7 @@ struct SliceParams {
   bool periodic = true; // periodic in y, or walls
   Coupling coupling = Coupling::flux_proportional;
   double diffusivity = 0.0; // D of the linear law (m^2/s)
+  bool full_shear = false;  // the 2D kernel of §2.4 (tau_x, tau_y) instead of 1D per slice
 };
 
 struct GrainParams {

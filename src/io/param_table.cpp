@@ -164,6 +164,10 @@ std::vector<ParamSpec> build_table() {
            "flux_proportional",
            "transverse transport: none, D d2h/dy2, or q_y = -q (u_th/u*) (dh/dy)/mu", "§4.3, §7",
            [](Scene& p) -> Coupling& { return p.model.slices.coupling; }),
+    choice("slices", "shear", "slices|full", "slices", "slices",
+           "shear stress: the 1D kernel on each slice (sliced 3D), or the 2D kernel with tau_y "
+           "and the flux along the stress vector, both components relaxed over L_sat (full 3D)",
+           "§2.4, §7", [](Scene& p) -> bool& { return p.model.slices.full_shear; }),
     real("slices", "diffusivity", "m2 s-1", 0.0, 0.0, non_negative(1e3),
          "D of the linear coupling", "§6.4",
          [](Scene& p) -> double& { return p.model.slices.diffusivity; }),

@@ -3,6 +3,7 @@
 // conservation of a cone with flux-proportional coupling and avalanches in x and y.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -138,4 +139,80 @@ TEST(Sliced, ConeConservesSandWithFluxProportionalCouplingAndAvalanches) {
       steepest_y = std::max(
           steepest_y, std::abs(sim.state().h[(j + 1) * nx + i] - sim.state().h[j * nx + i]) / dy);
   EXPECT_LE(steepest_y, std::tan(26.0 * std::numbers::pi / 180.0) * (1 + 1e-9));
+}
+
+TEST(FullShear, UniformBedHasNoTransverseFluxAndAConeStaysSymmetric) {
+  const std::size_t nx = 128, ny = 32;
+  ModelParams p = sliced(nx, 0.6, ny, 0.15, 2);
+  p.slices.periodic = true;
+  p.slices.full_shear = true;
+  const double dx = 0.6 / nx, dy = 0.15 / ny;
+  // A ridge uniform in y: the stress has no y part and nothing crosses the slices.
+  std::vector<double> ridge(nx * ny), floor(nx * ny, 0.0);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      ridge[j * nx + i] = 0.02 * std::exp(-std::pow((static_cast<double>(i) - 60.0) / 10.0, 2));
+  SlicedModel model(p, floor);
+  std::vector<double> q(model.flux_size());
+  model.face_fluxes(ridge, 0.0, q);
+  for (std::size_t k = ny * (nx + 1); k < q.size(); ++k)
+    ASSERT_NEAR(q[k], 0.0, 1e-18);
+  // A cone centred between two slices stays mirror-symmetric across its axis, and conserves.
+  // (Without avalanches: their Gauss-Seidel order along the slices is not mirror-symmetric.)
+  p.avalanche.enabled = false;
+  SlicedModel cone_model(p, floor);
+  std::vector<double> h(nx * ny);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const double x = (static_cast<double>(i) + 0.5) * dx - 0.3;
+      const double y = (static_cast<double>(j) + 0.5) * dy - 0.075;
+      h[j * nx + i] = std::max(0.0, 0.02 - 0.4 * std::hypot(x, y));
+    }
+  const double v0 = sand_volume(h, floor, dx * dy);
+  State s;
+  s.h = h;
+  Simulation sim(cone_model, s, {});
+  sim.run(2.0);
+  const auto& e = sim.state().h;
+  double asymmetry = 0.0;
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      asymmetry = std::max(asymmetry, std::abs(e[j * nx + i] - e[(ny - 1 - j) * nx + i]));
+  const double v = sand_volume(e, floor, dx * dy);
+  std::printf("full shear cone: %ld steps, relative volume change %.2e, asymmetry %.2e m\n",
+              sim.state().steps, std::abs(v - v0) / v0, asymmetry);
+  EXPECT_LE(std::abs(v - v0), 1e-12 * v0);
+  EXPECT_LE(asymmetry, 1e-12);
+  for (std::size_t k = 0; k < e.size(); ++k)
+    ASSERT_GE(e[k], -1e-15);
+}
+
+TEST(FullShear, ReversedFlowIsTheMirroredRun) {
+  const std::size_t nx = 64, ny = 16;
+  ModelParams p = sliced(nx, 0.4, ny, 0.1, 2);
+  p.slices.full_shear = true;
+  const double dx = 0.4 / nx, dy = 0.1 / ny;
+  std::vector<double> h(nx * ny), floor(nx * ny, 0.0);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      h[j * nx + i] =
+          std::max(0.0, 0.015 - 0.3 * std::hypot((static_cast<double>(i) + 0.5) * dx - 0.15,
+                                                 (static_cast<double>(j) + 0.5) * dy - 0.04));
+  auto run = [&](int direction, std::vector<double> start) {
+    ModelParams q = p;
+    q.flow.direction = direction;
+    SlicedModel m(q, floor);
+    State s;
+    s.h = std::move(start);
+    Simulation sim(m, s, {});
+    sim.run(1.0);
+    return sim.state().h;
+  };
+  auto mirror = [&](std::vector<double> v) {
+    for (std::size_t j = 0; j < ny; ++j)
+      std::reverse(v.begin() + static_cast<long>(j * nx),
+                   v.begin() + static_cast<long>((j + 1) * nx));
+    return v;
+  };
+  EXPECT_EQ(run(+1, h), mirror(run(-1, mirror(h))));
 }
