@@ -9,8 +9,7 @@
 
 namespace dunes {
 
-namespace {
-std::size_t padded_size(std::size_t nx, bool periodic) {
+std::size_t padded_transform_size(std::size_t nx, bool periodic) {
   if (periodic)
     return nx;
   std::size_t n = 1;
@@ -18,11 +17,10 @@ std::size_t padded_size(std::size_t nx, bool periodic) {
     n <<= 1;
   return n;
 }
-} // namespace
 
 ShearKernel::ShearKernel(std::size_t nx, double dx, bool periodic, double A, double B,
                          std::size_t rows, bool measure_plans)
-    : nx_(nx), rows_(rows), n_fft_(padded_size(nx, periodic)), periodic_(periodic) {
+    : nx_(nx), rows_(rows), n_fft_(padded_transform_size(nx, periodic)), periodic_(periodic) {
   const std::size_t n_modes = n_fft_ / 2 + 1;
   real_ = static_cast<double*>(fftw_malloc(sizeof(double) * n_fft_ * rows_));
   spectrum_ =

@@ -1,5 +1,7 @@
 #include "dunes/physics/shear2d.hpp"
 
+#include "dunes/physics/shear.hpp"
+
 #include <fftw3.h>
 
 #include <algorithm>
@@ -9,20 +11,9 @@
 
 namespace dunes {
 
-namespace {
-std::size_t padded(std::size_t nx, bool periodic) {
-  if (periodic)
-    return nx;
-  std::size_t n = 1;
-  while (n < 2 * nx)
-    n <<= 1;
-  return n;
-}
-} // namespace
-
 ShearKernel2D::ShearKernel2D(std::size_t nx, std::size_t ny, double dx, double dy, bool periodic_x,
                              double A, double B, bool measure_plans)
-    : nx_(nx), ny_(ny), n_fft_x_(padded(nx, periodic_x)), periodic_(periodic_x) {
+    : nx_(nx), ny_(ny), n_fft_x_(padded_transform_size(nx, periodic_x)), periodic_(periodic_x) {
   const std::size_t modes_x = n_fft_x_ / 2 + 1, n_spec = ny * modes_x;
   real_ = fftw_alloc_real(ny * n_fft_x_);
   spectrum_ = reinterpret_cast<std::complex<double>*>(fftw_alloc_complex(n_spec));

@@ -12,6 +12,10 @@
 
 namespace dunes {
 
+// Length of the transform along x: the ring itself, or an open domain zero-padded to the next
+// power of two of at least 2 nx (§10.2).
+std::size_t padded_transform_size(std::size_t nx, bool periodic);
+
 class ShearKernel {
 public:
   // `rows` slices of nx cells of size dx (m); `periodic` false pads each row to at least 2 nx
