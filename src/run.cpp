@@ -234,11 +234,13 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
                                       {"static_fraction_never_eroded", ps.developed.never_eroded},
                                       {"static_fraction_overlap", ps.developed.overlap}})
       writer.put_global(key + name, value);
+    summary.horn_development_times.push_back(NAN);
     if (ny > 1) { // T from the horn length's plateau, with the window and band of the tracker
       const auto horns = find_plateau(
           horn_times, horn_series,
           {p.diagnostics.steady_window_tc * ps.t_c, p.diagnostics.steady_tolerance}, ps.start);
-      writer.put_global(key + "development_time_horns", horns ? horns->start - ps.start : NAN);
+      summary.horn_development_times.back() = horns ? horns->start - ps.start : NAN;
+      writer.put_global(key + "development_time_horns", summary.horn_development_times.back());
       writer.put_global(key + "horn_length", horn_series[0].empty() ? NAN : horn_series[0].back());
     }
   });
@@ -268,6 +270,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   summary.mass_error =
       summary.initial_volume > 0.0 ? std::abs(balance) / summary.initial_volume : std::abs(balance);
   summary.records = writer.records();
+  summary.cells = model.cells();
   return summary;
 }
 

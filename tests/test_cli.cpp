@@ -107,3 +107,17 @@ TEST(Cli, RunStartsFromAnEarlierOutput) {
   EXPECT_NE(r.output.find("initial.file: h has 128 cells but grid.nx = 64"), std::string::npos)
       << r.output;
 }
+
+TEST(Cli, CompareRunsTheThreeFidelities) {
+  const fs::path two = write_scene("c2d.toml", tiny);
+  const fs::path three =
+      write_scene("c3d.toml", "[grid]\nnx = 64\nlength = 1.0\n[slices]\nny = 8\nwidth = 0.2\n"
+                              "[initial]\nshape = \"cone\"\nheight = 0.02\nradius = 0.1\n"
+                              "[time]\nduration = 1\n[output]\nevery = 1\n");
+  const auto r = run("compare " + two.string() + " " + three.string() + " -o " +
+                     (scratch() / "compare").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  for (const char* row : {"2D profile", "sliced 3D", "full 3D", "T_dev/t_c", "wall (s)"})
+    EXPECT_NE(r.output.find(row), std::string::npos) << row << "\n" << r.output;
+  EXPECT_TRUE(fs::exists(scratch() / "compare" / "full_3D.nc"));
+}

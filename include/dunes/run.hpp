@@ -28,6 +28,8 @@ struct RunSummary {
   std::string output_path;
   std::size_t records = 0;
   std::vector<PhaseSummary> phases;
+  std::vector<double> horn_development_times; // s per phase from the horn length (NaN: none)
+  std::size_t cells = 0;
 };
 
 // The initial bed of a scene, read from initial.file where the scene says so.

@@ -1,8 +1,10 @@
 // The `dunes` command line: run and check scenes.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -26,6 +28,30 @@ std::string joined(int argc, char** argv) {
 
 const char* direction_name(int d) {
   return d > 0 ? "+x" : d < 0 ? "-x" : "stopped";
+}
+
+// Development (the first phase) and reversal (the first later phase against it), as T/t_c.
+struct Cycle {
+  double dev = NAN, rev = NAN, dev_horns = NAN, rev_horns = NAN;
+};
+Cycle cycle_of(const dunes::RunSummary& s) {
+  Cycle c;
+  const auto& ph = s.phases;
+  if (ph.empty())
+    return c;
+  auto T = [&](std::size_t k) { return ph[k].steady ? ph[k].development_time / ph[k].t_c : NAN; };
+  auto horns = [&](std::size_t k) {
+    return k < s.horn_development_times.size() ? s.horn_development_times[k] / ph[k].t_c : NAN;
+  };
+  c.dev = T(0);
+  c.dev_horns = horns(0);
+  for (std::size_t k = 1; k < ph.size(); ++k)
+    if (ph[k].direction == -ph[0].direction && ph[k].direction != 0) {
+      c.rev = T(k);
+      c.rev_horns = horns(k);
+      break;
+    }
+  return c;
 }
 
 void print_phases(const std::vector<dunes::PhaseSummary>& phases) {
@@ -58,11 +84,48 @@ void print_summary(const dunes::RunSummary& s) {
   std::printf("run finished: t = %.6g s, %ld steps, %.2f s wall\n", s.end_time, s.steps,
               s.wall_seconds);
   print_phases(s.phases);
+  const Cycle c = cycle_of(s);
+  if (!std::isnan(c.dev_horns) || !std::isnan(c.rev_horns))
+    std::printf("from the horn length: T_dev/t_c = %.3f, T_rev/t_c = %.3f\n", c.dev_horns,
+                c.rev_horns);
   std::printf("output: %s (%zu records)\n", s.output_path.c_str(), s.records);
   std::printf("sand volume per unit width: initial %.9g m2, final %.9g m2, in %.3g m2, out %.3g "
               "m2\n",
               s.initial_volume, s.final_volume, s.sand_in, s.sand_out);
   std::printf("mass balance error (relative): %.3e\n", s.mass_error);
+}
+
+// The three fidelities on one scene: cost against the development and reversal times.
+int run_compare(const std::string& scene_2d, const std::string& scene_3d,
+                const std::vector<std::string>& overrides, const std::string& dir,
+                const std::string& command) {
+  std::filesystem::create_directories(dir);
+  struct Run {
+    const char* label;
+    const std::string* scene;
+    const char* shear;
+  };
+  const Run runs[] = {{"2D profile", &scene_2d, nullptr},
+                      {"sliced 3D", &scene_3d, "slices.shear=slices"},
+                      {"full 3D", &scene_3d, "slices.shear=full"}};
+  std::printf("%-11s %10s %10s %12s %15s %15s %8s %10s %12s\n", "fidelity", "T_dev/t_c",
+              "T_rev/t_c", "T_rev/T_dev", "horns T_dev/tc", "horns T_rev/tc", "cells", "steps",
+              "wall (s)");
+  for (const Run& r : runs) {
+    std::vector<std::string> set = overrides;
+    if (r.shear)
+      set.push_back(r.shear);
+    const dunes::Scene scene = dunes::load_scene(*r.scene, set);
+    std::string out = dir + "/" + r.label + ".nc";
+    std::replace(out.begin(), out.end(), ' ', '_');
+    const dunes::RunSummary s = dunes::run_scene(scene, {out, true, command, false});
+    const Cycle c = cycle_of(s);
+    std::printf("%-11s %10.4g %10.4g %12.4g %15.4g %15.4g %8zu %10ld %12.2f\n", r.label, c.dev,
+                c.rev, c.rev / c.dev, c.dev_horns, c.rev_horns, s.cells, s.steps, s.wall_seconds);
+    std::fflush(stdout);
+  }
+  std::printf("outputs in %s/\n", dir.c_str());
+  return 0;
 }
 
 } // namespace
@@ -87,6 +150,14 @@ int main(int argc, char** argv) {
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
   check->add_option("--set", overrides, "override a parameter: section.key=value (repeatable)");
 
+  std::string scene_3d, compare_dir = "out/compare";
+  auto* compare = app.add_subcommand(
+      "compare", "run a 2D scene and a 3D scene with sliced and full shear, side by side");
+  compare->add_option("scene_2d", scene_path, "2D scene (TOML)")->required();
+  compare->add_option("scene_3d", scene_3d, "sliced 3D scene (TOML)")->required();
+  compare->add_option("--set", overrides, "override a parameter in every run (repeatable)");
+  compare->add_option("-o,--output-dir", compare_dir, "directory of the three outputs");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -95,6 +166,8 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (*compare)
+      return run_compare(scene_path, scene_3d, overrides, compare_dir, joined(argc, argv));
     const dunes::Scene scene = dunes::load_scene(scene_path, overrides);
     if (*check) {
       dunes::initial_bed(scene); // reads (and checks) an initial profile file
