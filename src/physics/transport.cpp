@@ -52,19 +52,6 @@ SaturatedFlux::SaturatedFlux(const ModelParams& p)
   }
 }
 
-double SaturatedFlux::of_excess(double excess) const {
-  if (excess <= 0.0)
-    return 0.0;
-  if (exponent_ == 1.5) // Meyer-Peter-Mueller: avoid pow on the hot path
-    return prefactor_ * excess * std::sqrt(excess);
-  return exponent_ == 1.0 ? prefactor_ * excess : prefactor_ * std::pow(excess, exponent_);
-}
-
-double SaturatedFlux::operator()(double tau, double slope) const {
-  const double threshold = std::max(0.0, tau_t_ * (1.0 + slope * inv_mu_));
-  return of_excess(tau - threshold);
-}
-
 double SaturatedFlux::derivative(double tau) const {
   const double excess = tau - tau_t_;
   if (excess <= 0.0)

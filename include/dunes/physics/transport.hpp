@@ -1,6 +1,8 @@
 #pragma once
 // Saturated sand flux laws, physics.md §4.2, with the slope-threshold correction of §4.3.
 // Fluxes are bulk-volume fluxes per unit width (m^2/s): grain volume over packing (§5.1).
+#include <cmath>
+
 #include "dunes/params.hpp"
 
 namespace dunes {
@@ -24,7 +26,10 @@ public:
 
   // q_s(tau, slope): bulk flux (m^2/s) for stress tau (Pa) on a bed of slope dh/dx taken along the
   // flow (positive uphill). The threshold rises uphill, tau_t (1 + slope/mu) (§4.3), never below 0.
-  double operator()(double tau, double slope) const;
+  double operator()(double tau, double slope) const {
+    const double threshold = tau_t_ * (1.0 + slope * inv_mu_);
+    return of_excess(tau - (threshold > 0.0 ? threshold : 0.0));
+  }
 
   // d q_s / d tau at zero slope (m^2/s/Pa): sets the linear response Q_tau = tau0 q_s'(tau0)
   // (§6.1).
@@ -33,8 +38,15 @@ public:
   double threshold_stress() const { return tau_t_; }
 
 private:
-  // q_s as a function of the excess stress over the (slope-corrected) threshold.
-  double of_excess(double excess) const;
+  // q_s as a function of the excess stress over the (slope-corrected) threshold; inline, since
+  // it runs for every cell of every flux evaluation.
+  double of_excess(double excess) const {
+    if (excess <= 0.0)
+      return 0.0;
+    if (exponent_ == 1.5) // Meyer-Peter-Mueller: avoid pow on the hot path
+      return prefactor_ * excess * std::sqrt(excess);
+    return exponent_ == 1.0 ? prefactor_ * excess : prefactor_ * std::pow(excess, exponent_);
+  }
   TransportLaw law_;
   double tau_t_;     // Pa
   double inv_mu_;    // 1/mu, 0 without slope correction
