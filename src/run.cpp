@@ -137,7 +137,13 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   sim.on_phase_start([&](Simulation& s) {
     tracker.begin_phase(s.state().time, central.profile(s.state().h), s.model().flow(), s.phase());
   });
-  sim.every_step([&](Simulation& s) { tracker.after_step(central.profile(s.state().h)); });
+  sim.every_step([&](Simulation& s) {
+    tracker.after_step(central.profile(s.state().h));
+    if (options.stop && *options.stop) {
+      s.request_stop();
+      summary.interrupted = true;
+    }
+  });
   // A sliced bed also reports its planform; the horn length has its own plateau per phase.
   auto planform = [&](const Simulation& s) {
     return measure_planform(s.state().h, model.floor(), grid.nx, grid.dx, model.slice_width(),

@@ -121,3 +121,26 @@ TEST(Cli, CompareRunsTheThreeFidelities) {
     EXPECT_NE(r.output.find(row), std::string::npos) << row << "\n" << r.output;
   EXPECT_TRUE(fs::exists(scratch() / "compare" / "full_3D.nc"));
 }
+
+TEST(Cli, SigintEndsARunCleanlyWithAFinalRecord) {
+  const fs::path scene = write_scene(
+      "long.toml", "[grid]\nnx = 512\nlength = 2.0\n[initial]\nheight = 0.05\nlength = 0.3\n"
+                   "[time]\nduration = 100000\n[output]\nevery = 1000\n");
+  const fs::path out = scratch() / "interrupted.nc";
+  const std::string cmd = "sh -c '" + std::string(DUNES_CLI) + " run " + scene.string() +
+                          " -q --overwrite -o " + out.string() +
+                          " & pid=$!; sleep 1; kill -INT $pid; wait $pid; echo status=$?'";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string text;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe))
+    text += buffer;
+  pclose(pipe);
+  EXPECT_NE(text.find("status=130"), std::string::npos) << text;
+  // The file is valid and its last record is the moment of the interruption (not t = 0).
+  const auto r = run("check " + write_scene("from_interrupted.toml",
+                                            "[grid]\nnx = 512\nlength = 2.0\n[initial]\n"
+                                            "shape = \"file\"\nfile = \"interrupted.nc\"\n")
+                                    .string());
+  EXPECT_EQ(r.status, 0) << r.output;
+}

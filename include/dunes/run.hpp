@@ -1,6 +1,7 @@
 #pragma once
 // Wiring of one run: scene -> initial bed -> model -> simulation with its output writer and
 // progress. The CLI, tests and benchmarks use these; the physics knows nothing of them.
+#include <csignal>
 #include <string>
 
 #include "dunes/diagnostics/tracker.hpp"
@@ -15,6 +16,9 @@ struct RunOptions {
   bool overwrite = false;   // replace an existing output file
   std::string command_line; // recorded in the output
   bool progress = true;     // progress lines on stderr
+  // Set (e.g. by a signal handler) to end the run cleanly: the current phase ends where it is,
+  // with a final record. May be null.
+  const volatile std::sig_atomic_t* stop = nullptr;
 };
 
 struct RunSummary {
@@ -30,6 +34,7 @@ struct RunSummary {
   std::vector<PhaseSummary> phases;
   std::vector<double> horn_development_times; // s per phase from the horn length (NaN: none)
   std::size_t cells = 0;
+  bool interrupted = false; // ended by RunOptions::stop before the schedule's end
 };
 
 // The initial bed of a scene, read from initial.file where the scene says so.

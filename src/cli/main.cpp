@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -18,6 +20,14 @@ namespace {
 
 constexpr int exit_bad_input = 2;
 constexpr int exit_run_failed = 3;
+
+// SIGINT and SIGTERM end a run cleanly (final record written); a second one kills at once.
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void on_stop_signal(int signal) {
+  if (stop_signal != 0)
+    std::_Exit(128 + signal);
+  stop_signal = signal;
+}
 
 std::string joined(int argc, char** argv) {
   std::string out;
@@ -174,9 +184,18 @@ int main(int argc, char** argv) {
       std::cout << dunes::describe_scene(scene);
       return 0;
     }
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
     const dunes::RunSummary summary =
-        dunes::run_scene(scene, {output_path, overwrite, joined(argc, argv), !quiet});
+        dunes::run_scene(scene, {output_path, overwrite, joined(argc, argv), !quiet, &stop_signal});
     print_summary(summary);
+    if (summary.interrupted) {
+      std::fprintf(stderr,
+                   "dunes: interrupted by signal %d at t = %g s; %s holds every record "
+                   "up to then\n",
+                   int(stop_signal), summary.end_time, summary.output_path.c_str());
+      return 128 + int(stop_signal);
+    }
     return 0;
   } catch (const dunes::SceneError& e) {
     std::fprintf(stderr, "dunes: error: %s\n", e.what());
