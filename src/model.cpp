@@ -261,10 +261,8 @@ void SlicedModel::limit_transverse(std::span<const double> h, std::span<const do
         donor = 0;
       v *= budget_[static_cast<std::size_t>(donor) * nx + i];
     }
-  if (params_.slices.periodic) // faces 0 and ny are one face: keep the donor-limited value
-    for (std::size_t i = 0; i < nx; ++i)
-      qy[i] = qy[ny_ * nx + i] =
-          std::abs(qy[i]) < std::abs(qy[ny_ * nx + i]) ? qy[i] : qy[ny_ * nx + i];
+  // On a periodic y axis faces 0 and ny are one face with one donor, so both copies were
+  // scaled alike and still agree.
 }
 
 void SlicedModel::limit_fluxes(std::span<const double> h, double dt, std::span<double> q) {

@@ -33,7 +33,6 @@ public:
   void perturbation(std::span<const double> surface, std::span<double> tau_hat1);
 
   std::size_t transform_size() const { return n_fft_; }
-  std::size_t rows() const { return rows_; }
 
 private:
   std::size_t nx_, rows_;
