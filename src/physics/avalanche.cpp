@@ -26,6 +26,14 @@ double exchange(double& ha, double& hb, double floor_a, double floor_b, double l
   return m;
 }
 
+// The colour of the pair between rows j and j + 1 (mod ny). The mirror maps that pair onto the
+// one between rows ny - 2 - j and ny - 1 - j; both get one colour, and pairs of one colour share
+// no cell except the two that meet on the centre row when ny is odd (those are applied at once).
+int colour_across_rows(std::size_t j, std::size_t ny) {
+  const std::size_t centre = (ny - 1) / 2;
+  return ny % 2 == 0 || j < centre ? int(j % 2) : int((j + 1) % 2);
+}
+
 } // namespace
 
 Avalanches::Avalanches(const BedLayout& l, const AvalancheSettings& s) : layout_(l), settings_(s) {
@@ -34,11 +42,17 @@ Avalanches::Avalanches(const BedLayout& l, const AvalancheSettings& s) : layout_
   for (std::size_t j = 0; j < ny; ++j)
     for (std::size_t i = 0; i < x_pairs; ++i)
       pairs_.push_back({j * nx + i, j * nx + (i + 1) % nx, s.tan_dynamic * l.dx});
+  first_y_ = first_colour_1_ = pairs_.size();
   if (ny > 1) {
     const std::size_t y_rows = l.periodic_y ? ny : ny - 1;
-    for (std::size_t j = 0; j < y_rows; ++j)
-      for (std::size_t i = 0; i < nx; ++i)
-        pairs_.push_back({j * nx + i, ((j + 1) % ny) * nx + i, s.tan_dynamic * l.dy});
+    for (int colour : {0, 1}) {
+      if (colour == 1)
+        first_colour_1_ = pairs_.size();
+      for (std::size_t j = 0; j < y_rows; ++j)
+        if (colour_across_rows(j, ny) == colour)
+          for (std::size_t i = 0; i < nx; ++i)
+            pairs_.push_back({j * nx + i, ((j + 1) % ny) * nx + i, s.tan_dynamic * l.dy});
+    }
   }
   touching_.resize(nx * ny);
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
@@ -46,6 +60,7 @@ Avalanches::Avalanches(const BedLayout& l, const AvalancheSettings& s) : layout_
     touching_[pairs_[k].b].push_back(k);
   }
   queued_.assign(pairs_.size(), 0);
+  giving_.assign(nx * ny, 0.0);
 }
 
 double Avalanches::steepest(std::span<const double> h) const {
@@ -53,6 +68,61 @@ double Avalanches::steepest(std::span<const double> h) const {
   for (const Pair& p : pairs_)
     m = std::max(m, std::abs(h[p.b] - h[p.a]) / (p.limit / settings_.tan_dynamic));
   return m;
+}
+
+void Avalanches::queue_neighbours(const Pair& p) {
+  for (std::size_t cell : {p.a, p.b})
+    for (std::size_t k : touching_[cell])
+      if (!queued_[k]) {
+        queued_[k] = 1;
+        next_.push_back(k);
+      }
+}
+
+// Gauss-Seidel along the rows: each exchange sees the ones before it.
+double Avalanches::exchange_in_order(Range pairs, bool forward, std::span<double> h,
+                                     std::span<const double> floor) {
+  double moved = 0.0;
+  for (std::size_t idx = 0; idx < pairs.size(); ++idx) {
+    const Pair& p = pairs_[pairs[forward ? idx : pairs.size() - 1 - idx]];
+    const double m = exchange(h[p.a], h[p.b], floor[p.a], floor[p.b], p.limit);
+    moved += m;
+    if (m > 1e-9 * p.limit)
+      queue_neighbours(p);
+  }
+  return moved;
+}
+
+// Jacobi over one colour: every exchange is worked out from the same heights, and a cell that
+// gives to two neighbours shares what it has above the floor between them. For pairs that share
+// no cell this is exchange() pair by pair.
+double Avalanches::exchange_at_once(Range pairs, std::span<double> h,
+                                    std::span<const double> floor) {
+  proposed_.resize(pairs.size());
+  for (std::size_t idx = 0; idx < pairs.size(); ++idx) {
+    const Pair& p = pairs_[pairs[idx]];
+    const double drop = h[p.a] - h[p.b], excess = std::abs(drop) - p.limit;
+    proposed_[idx] = excess > 0.0 ? std::copysign(0.5 * excess, drop) : 0.0; // > 0: a gives
+    giving_[drop > 0.0 ? p.a : p.b] += std::abs(proposed_[idx]);
+  }
+  double moved = 0.0;
+  for (std::size_t idx = 0; idx < pairs.size(); ++idx) {
+    const Pair& p = pairs_[pairs[idx]];
+    const std::size_t giver = proposed_[idx] > 0.0 ? p.a : p.b;
+    const double available = std::max(0.0, h[giver] - floor[giver]);
+    const double share = giving_[giver] > available ? available / giving_[giver] : 1.0;
+    proposed_[idx] *= share;
+  }
+  for (std::size_t idx = 0; idx < pairs.size(); ++idx) {
+    const Pair& p = pairs_[pairs[idx]];
+    giving_[p.a] = giving_[p.b] = 0.0;
+    h[p.a] -= proposed_[idx];
+    h[p.b] += proposed_[idx];
+    moved += std::abs(proposed_[idx]);
+    if (std::abs(proposed_[idx]) > 1e-9 * p.limit)
+      queue_neighbours(p);
+  }
+  return moved;
 }
 
 AvalancheReport Avalanches::relax(std::span<double> h, std::span<const double> floor) {
@@ -71,18 +141,20 @@ AvalancheReport Avalanches::relax(std::span<double> h, std::span<const double> f
        ++report.sweeps) {
     const bool forward = report.sweeps % 2 == 1; // alternate so sand runs down either side
     next_.clear();
-    for (std::size_t idx = 0; idx < active_.size(); ++idx) {
-      const Pair& p = pairs_[forward ? active_[idx] : active_[active_.size() - 1 - idx]];
-      const double m = exchange(h[p.a], h[p.b], floor[p.a], floor[p.b], p.limit);
-      report.moved += m;
-      if (m <= 1e-9 * p.limit)
-        continue;
-      for (std::size_t cell : {p.a, p.b})
-        for (std::size_t k : touching_[cell])
-          if (!queued_[k]) {
-            queued_[k] = 1;
-            next_.push_back(k);
-          }
+    const Range all(active_);
+    const auto y0 = std::lower_bound(all.begin(), all.end(), first_y_) - all.begin();
+    const auto y1 = std::lower_bound(all.begin(), all.end(), first_colour_1_) - all.begin();
+    const Range along_x = all.subspan(0, std::size_t(y0));
+    const Range colour_0 = all.subspan(std::size_t(y0), std::size_t(y1 - y0));
+    const Range colour_1 = all.subspan(std::size_t(y1));
+    if (forward) {
+      report.moved += exchange_in_order(along_x, true, h, floor);
+      report.moved += exchange_at_once(colour_0, h, floor);
+      report.moved += exchange_at_once(colour_1, h, floor);
+    } else {
+      report.moved += exchange_at_once(colour_1, h, floor);
+      report.moved += exchange_at_once(colour_0, h, floor);
+      report.moved += exchange_in_order(along_x, false, h, floor);
     }
     for (std::size_t k : next_)
       queued_[k] = 0;

@@ -157,16 +157,15 @@ TEST(FullShear, UniformBedHasNoTransverseFluxAndAConeStaysSymmetric) {
   model.face_fluxes(ridge, 0.0, q);
   for (std::size_t k = ny * (nx + 1); k < q.size(); ++k)
     ASSERT_NEAR(q[k], 0.0, 1e-18);
-  // A cone centred between two slices stays mirror-symmetric across its axis, and conserves.
-  // (Without avalanches: their Gauss-Seidel order along the slices is not mirror-symmetric.)
-  p.avalanche.enabled = false;
+  // A cone centred between two slices, steeper than repose so that it avalanches, stays
+  // mirror-symmetric across its axis, and conserves.
   SlicedModel cone_model(p, floor);
   std::vector<double> h(nx * ny);
   for (std::size_t j = 0; j < ny; ++j)
     for (std::size_t i = 0; i < nx; ++i) {
       const double x = (static_cast<double>(i) + 0.5) * dx - 0.3;
       const double y = (static_cast<double>(j) + 0.5) * dy - 0.075;
-      h[j * nx + i] = std::max(0.0, 0.02 - 0.4 * std::hypot(x, y));
+      h[j * nx + i] = std::max(0.0, 0.02 - 0.6 * std::hypot(x, y));
     }
   const double v0 = sand_volume(h, floor, dx * dy);
   State s;
