@@ -41,6 +41,7 @@ add_library(dunes_core
   src/grid.cpp
   src/physics/shear.cpp
   src/physics/shear2d.cpp
+  src/physics/weng.cpp
   src/physics/bubble.cpp
   src/physics/transport.cpp
   src/physics/saturation.cpp

@@ -33,6 +33,8 @@ std::string describe_scene(const Scene& scene) {
   out << "L_sat = " << s.saturation_length << " m  (" << s.saturation_length / s.drag_length
       << " L_drag, " << s.saturation_length / grid.dx << " cells)\n";
   out << "dx = " << grid.dx << " m\n";
+  if (m.slices.ny > 1 && m.slices.full_shear && m.shear.full_kernel == FullShearKernel::weng)
+    out << "z0 = " << s.roughness_length << " m  (Weng kernel roughness length)\n";
   if (m.slices.ny > 1)
     out << "dy = " << m.slices.width / static_cast<double>(m.slices.ny) << " m (" << m.slices.ny
         << " slices)\n";

@@ -8,6 +8,7 @@
 
 #include "dunes/physics/exner.hpp"
 #include "dunes/physics/stability.hpp"
+#include "dunes/physics/weng.hpp"
 
 namespace dunes {
 
@@ -23,6 +24,15 @@ TransverseSettings transverse_settings(const ModelParams& p, const Scales& s, do
   return {p.slices.coupling == Coupling::flux_proportional ? TransverseLaw::flux_proportional
                                                            : TransverseLaw::linear,
           p.slices.diffusivity, deflection, dy, p.slices.periodic};
+}
+
+// The symbol of the full 3D kernel the scene chose (physics.md §2.4 or §2.2).
+ShearSymbolFunction full_shear_symbol(const ModelParams& p, const Scales& s) {
+  if (p.shear.full_kernel == FullShearKernel::weng)
+    return [z0 = s.roughness_length](double kx, double ky) { return weng_symbol(kx, ky, z0); };
+  return [A = p.shear.A, B = p.shear.B](double kx, double ky) {
+    return geometrical_symbol(kx, ky, A, B);
+  };
 }
 } // namespace
 
@@ -51,7 +61,7 @@ SlicedModel::SlicedModel(const ModelParams& params, std::vector<double> floor)
   in_bubble_.assign(n, 0);
   if (full()) {
     shear2d_ = std::make_unique<ShearKernel2D>(grid_.nx, ny_, grid_.dx, dy_, grid_.periodic(),
-                                               params.shear.A, params.shear.B);
+                                               full_shear_symbol(params, scales_));
     tau_hat_y_.assign(n, 0.0);
     deflection_.assign(n, 0.0);
     q_sat_y_.assign(n, 0.0);
@@ -80,7 +90,11 @@ void SlicedModel::set_flow(const Flow& flow) {
           : 0.0;
   const LinearBed unit{params_.shear.A, params_.shear.B, 1.0, scales_.saturation_length,
                        slope_term};
-  radius_per_Qtau_ = spectral_radius(unit, grid_.nx, grid_.dx, relaxation_weight(saturation_));
+  const double beta = relaxation_weight(saturation_);
+  radius_per_Qtau_ = full() ? shear2d_->max_over_modes([&](double kx, ShearSymbol s) {
+    return std::abs(omega_discrete(unit, s.x, kx, grid_.dx, beta));
+  })
+                            : spectral_radius(unit, grid_.nx, grid_.dx, beta);
 }
 
 void SlicedModel::mirror_slices(std::span<double> c) const {

@@ -10,11 +10,19 @@
 
 using namespace dunes;
 
+namespace {
+ShearKernel2D geometrical(std::size_t nx, std::size_t ny, double dx, double dy, bool periodic) {
+  return ShearKernel2D(
+      nx, ny, dx, dy, periodic,
+      [](double kx, double ky) { return geometrical_symbol(kx, ky, 5.0, 0.6); }, false);
+}
+} // namespace
+
 TEST(ShearKernel2D, UniformInYIsTheOneDimensionalKernel) {
   const std::size_t nx = 128, ny = 8;
   const double dx = 0.01, dy = 0.02;
   for (bool periodic : {true, false}) {
-    ShearKernel2D full(nx, ny, dx, dy, periodic, 5.0, 0.6, false);
+    ShearKernel2D full = geometrical(nx, ny, dx, dy, periodic);
     ShearKernel one(nx, dx, periodic, 5.0, 0.6, 1, false);
     std::vector<double> row(nx), h(nx * ny), tx(nx * ny), ty(nx * ny), t1(nx);
     for (std::size_t i = 0; i < nx; ++i)
@@ -34,7 +42,7 @@ TEST(ShearKernel2D, UniformInYIsTheOneDimensionalKernel) {
 TEST(ShearKernel2D, RoundHillDeflectsTheStressOutwards) {
   const std::size_t nx = 128, ny = 128;
   const double d = 0.01;
-  ShearKernel2D full(nx, ny, d, d, true, 5.0, 0.6, false);
+  ShearKernel2D full = geometrical(nx, ny, d, d, true);
   std::vector<double> h(nx * ny), tx(nx * ny), ty(nx * ny);
   for (std::size_t j = 0; j < ny; ++j)
     for (std::size_t i = 0; i < nx; ++i)

@@ -13,6 +13,7 @@ namespace dunes {
 enum class Fluid { water, air };
 enum class TransportLaw { mpm, aeolian };
 enum class SaturationScheme { exponential, implicit_upwind };
+enum class FullShearKernel { geometrical, weng };
 enum class InitialShape { flat, heap, gaussian, sinusoid, file, cone, gaussian_hill };
 
 struct GridParams {
@@ -56,6 +57,8 @@ struct ShearParams {
   bool bubble = true;
   double separation_angle_deg = 20.0; // lee slope that starts a bubble (physics.md §3)
   double reattachment_slope = 0.25;   // c, steepest slope of the separating streamline (§3)
+  FullShearKernel full_kernel = FullShearKernel::geometrical; // the full 3D symbol: §2.4 or §2.2
+  double roughness_length = 0.0; // z0 of Weng's kernel (m); 0: d/30 (§2.2, §2.3)
 };
 
 struct TransportParams {

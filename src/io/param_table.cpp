@@ -216,6 +216,13 @@ std::vector<ParamSpec> build_table() {
     real("shear", "reattachment_slope", "1", 0.25, 0.25, positive(2.0),
          "c, steepest slope of the separating streamline", "§3",
          [](Scene& p) -> double& { return p.model.shear.reattachment_slope; }),
+    choice("shear", "full_kernel", "geometrical|weng", "geometrical", "geometrical",
+           "symbol of the full 3D model (slices.shear = \"full\"): constant A, B, or Weng's "
+           "with coefficients from z0 mode by mode (A and B then unused there)",
+           "§2.2, §2.4", [](Scene& p) -> FullShearKernel& { return p.model.shear.full_kernel; }),
+    real("shear", "roughness_length", "m", 0.0, 0.0, non_negative(1.0),
+         "z0 of Weng's kernel; 0 takes d/30", "§2.2, §2.3",
+         [](Scene& p) -> double& { return p.model.shear.roughness_length; }),
     // [transport]
     choice("transport", "law", "mpm|aeolian", "mpm", "aeolian",
            "saturated flux law: Meyer-Peter-Mueller bedload, or linear in tau - tau_t", "§4.2",

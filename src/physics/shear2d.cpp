@@ -11,9 +11,19 @@
 
 namespace dunes {
 
+ShearSymbol geometrical_symbol(double kx, double ky, double A, double B) {
+  const double k = std::hypot(kx, ky);
+  if (kx <= 0.0 || k == 0.0)
+    return {0.0, 0.0};
+  const std::complex<double> c = A * std::complex<double>(1.0, B);
+  return {c * kx * kx / k, 0.5 * c * kx * ky / k};
+}
+
 ShearKernel2D::ShearKernel2D(std::size_t nx, std::size_t ny, double dx, double dy, bool periodic_x,
-                             double A, double B, bool measure_plans)
-    : nx_(nx), ny_(ny), n_fft_x_(padded_transform_size(nx, periodic_x)), periodic_(periodic_x) {
+                             const ShearSymbolFunction& symbol, bool measure_plans)
+    : nx_(nx), ny_(ny), n_fft_x_(padded_transform_size(nx, periodic_x)),
+      dkx_(2.0 * std::numbers::pi / (static_cast<double>(n_fft_x_) * dx)),
+      dky_(2.0 * std::numbers::pi / (static_cast<double>(ny) * dy)), periodic_(periodic_x) {
   const std::size_t modes_x = n_fft_x_ / 2 + 1, n_spec = ny * modes_x;
   real_ = fftw_alloc_real(ny * n_fft_x_);
   spectrum_ = reinterpret_cast<std::complex<double>*>(fftw_alloc_complex(n_spec));
@@ -38,26 +48,31 @@ ShearKernel2D::ShearKernel2D(std::size_t nx, std::size_t ny, double dx, double d
   }
   // FFTW's e^{-ikx} forward sign: the 1/(ny n_fft) normalisation goes into the symbols.
   const double norm = 1.0 / static_cast<double>(ny * n_fft_x_);
-  const double dkx = 2.0 * std::numbers::pi / (static_cast<double>(n_fft_x_) * dx);
-  const double dky = 2.0 * std::numbers::pi / (static_cast<double>(ny) * dy);
   symbol_x_.resize(n_spec);
   symbol_y_.resize(n_spec);
-  for (std::size_t j = 0; j < ny; ++j) {
-    const long mj = j <= ny / 2 ? long(j) : long(j) - long(ny); // signed y wavenumber index
-    const double ky = dky * static_cast<double>(mj);
+  for (std::size_t j = 0; j < ny; ++j)
     for (std::size_t m = 0; m < modes_x; ++m) {
-      const double kx = dkx * static_cast<double>(m); // >= 0: the r2c half spectrum
-      const double k = std::hypot(kx, ky);
-      std::complex<double> sx = 0.0, sy = 0.0;
-      if (k > 0.0) {
-        const std::complex<double> c = A * std::complex<double>(1.0, kx > 0.0 ? B : 0.0);
-        sx = c * kx * kx / k;
-        sy = 0.5 * c * kx * ky / k;
-      }
-      symbol_x_[j * modes_x + m] = sx * norm;
-      symbol_y_[j * modes_x + m] = sy * norm;
+      const ShearSymbol s = symbol(dkx_ * static_cast<double>(m), wavenumber_y(j));
+      symbol_x_[j * modes_x + m] = s.x * norm;
+      symbol_y_[j * modes_x + m] = s.y * norm;
     }
-  }
+}
+
+double ShearKernel2D::wavenumber_y(std::size_t j) const {
+  const long signed_index = j <= ny_ / 2 ? long(j) : long(j) - long(ny_);
+  return dky_ * static_cast<double>(signed_index);
+}
+
+double ShearKernel2D::max_over_modes(const std::function<double(double kx, ShearSymbol)>& f) const {
+  const std::size_t modes_x = n_fft_x_ / 2 + 1;
+  const double n = static_cast<double>(ny_ * n_fft_x_); // undo the normalisation
+  double largest = 0.0;
+  for (std::size_t j = 0; j < ny_; ++j)
+    for (std::size_t m = 1; m < modes_x; ++m)
+      largest =
+          std::max(largest, f(dkx_ * static_cast<double>(m),
+                              {symbol_x_[j * modes_x + m] * n, symbol_y_[j * modes_x + m] * n}));
+  return largest;
 }
 
 ShearKernel2D::~ShearKernel2D() {

@@ -21,10 +21,13 @@ cplx omega_continuous(const LinearBed& bed, double k) {
 }
 
 cplx omega_discrete(const LinearBed& bed, double k, double dx, double beta) {
+  return omega_discrete(bed, bed.A * std::abs(k) + I * bed.A * bed.B * k, k, dx, beta);
+}
+
+cplx omega_discrete(const LinearBed& bed, cplx shear_symbol, double k, double dx, double beta) {
   const cplx z = std::exp(-I * k * dx);
   const cplx slope_symbol = I * std::sin(k * dx) / dx; // central difference
-  const cplx S =
-      bed.Q_tau * (bed.A * std::abs(k) + I * bed.A * bed.B * k - slope_symbol * bed.slope_term);
+  const cplx S = bed.Q_tau * (shear_symbol - slope_symbol * bed.slope_term);
   // Face flux q_{i+1/2} = (1 - beta) q_{i-1/2} + beta q_s,i; Exner -(1 - z) q / dx.
   return -I * (1.0 - z) * beta * S / (dx * (1.0 - (1.0 - beta) * z));
 }

@@ -20,6 +20,8 @@ Scales derive_scales(const ModelParams& p, double u_star) {
   s.saturation_length = p.transport.saturation_length > 0.0
                             ? p.transport.saturation_length
                             : p.transport.saturation_length_drag * s.drag_length;
+  s.roughness_length =
+      p.shear.roughness_length > 0.0 ? p.shear.roughness_length : p.grains.diameter / 30.0;
   s.tau0 = p.flow.density * u_star * u_star;
   const double buoyant = (p.grains.density - p.flow.density) * gravity * p.grains.diameter;
   s.tau_threshold = p.transport.threshold_shields * buoyant;

@@ -141,11 +141,15 @@ TEST(Sliced, ConeConservesSandWithFluxProportionalCouplingAndAvalanches) {
   EXPECT_LE(steepest_y, std::tan(26.0 * std::numbers::pi / 180.0) * (1 + 1e-9));
 }
 
-TEST(FullShear, UniformBedHasNoTransverseFluxAndAConeStaysSymmetric) {
+// With either symbol of the full kernel: §2.4's constant coefficients and Weng's of §2.2.
+class FullShear : public testing::TestWithParam<FullShearKernel> {};
+
+TEST_P(FullShear, UniformBedHasNoTransverseFluxAndAConeStaysSymmetric) {
   const std::size_t nx = 128, ny = 32;
   ModelParams p = sliced(nx, 0.6, ny, 0.15, 2);
   p.slices.periodic = true;
   p.slices.full_shear = true;
+  p.shear.full_kernel = GetParam();
   const double dx = 0.6 / nx, dy = 0.15 / ny;
   // A ridge uniform in y: the stress has no y part and nothing crosses the slices.
   std::vector<double> ridge(nx * ny), floor(nx * ny, 0.0);
@@ -178,15 +182,20 @@ TEST(FullShear, UniformBedHasNoTransverseFluxAndAConeStaysSymmetric) {
     for (std::size_t i = 0; i < nx; ++i)
       asymmetry = std::max(asymmetry, std::abs(e[j * nx + i] - e[(ny - 1 - j) * nx + i]));
   const double v = sand_volume(e, floor, dx * dy);
-  std::printf("full shear cone: %ld steps, relative volume change %.2e, asymmetry %.2e m\n",
-              sim.state().steps, std::abs(v - v0) / v0, asymmetry);
+  std::printf(
+      "full shear cone (%s kernel): %ld steps, relative volume change %.2e, asymmetry %.2e m\n",
+      GetParam() == FullShearKernel::weng ? "Weng" : "constant", sim.state().steps,
+      std::abs(v - v0) / v0, asymmetry);
   EXPECT_LE(std::abs(v - v0), 1e-12 * v0);
   EXPECT_LE(asymmetry, 1e-12);
   for (std::size_t k = 0; k < e.size(); ++k)
     ASSERT_GE(e[k], -1e-15);
 }
 
-TEST(FullShear, ReversedFlowIsTheMirroredRun) {
+INSTANTIATE_TEST_SUITE_P(BothKernels, FullShear,
+                         testing::Values(FullShearKernel::geometrical, FullShearKernel::weng));
+
+TEST(FullShearReversal, ReversedFlowIsTheMirroredRun) {
   const std::size_t nx = 64, ny = 16;
   ModelParams p = sliced(nx, 0.4, ny, 0.1, 2);
   p.slices.full_shear = true;

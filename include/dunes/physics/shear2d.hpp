@@ -1,22 +1,32 @@
 #pragma once
-// The full 3D shear kernel with constant coefficients, physics.md §2.4 (the "geometrical" form
-// of the Weng-type kernel of §2.2), flow in +x:
-//   tau_hat_x(k) = A (1 + i B sgn kx) (kx^2 / |k|) h_s(k),
-//   tau_hat_y(k) = (A / 2) (1 + i B sgn kx) (kx ky / |k|) h_s(k),
-// on a bed of ny x nx cells, periodic in y (a walled domain is treated as periodic here) and
-// periodic or zero-padded in x. For a bed uniform in y, tau_hat_x is the 1D kernel of §2.1 and
-// tau_hat_y vanishes. Plans and buffers are made once.
+// The full 3D shear kernel: both components of the stress perturbation from a 2D Fourier symbol
+// of the surface, flow in +x, on a bed of ny x nx cells, periodic in y (a walled domain is treated
+// as periodic here) and periodic or zero-padded in x. The symbol is the constant-coefficient
+// form of §2.4 (below) or Weng's of §2.2 (weng.hpp). Plans and buffers are made once.
 #include <complex>
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <vector>
 
 namespace dunes {
 
+// tau_hat over h (1/m) of one Fourier mode, both components, in physics.md's e^{+ik.x} sign.
+struct ShearSymbol {
+  std::complex<double> x, y;
+};
+using ShearSymbolFunction = std::function<ShearSymbol(double kx, double ky)>;
+
+// The "geometrical" kernel with constant coefficients, physics.md §2.4, for kx >= 0:
+//   tau_hat_x = A (1 + i B) (kx^2 / |k|) h,  tau_hat_y = (A / 2) (1 + i B) (kx ky / |k|) h.
+// For a bed uniform in y, tau_hat_x is the 1D kernel of §2.1 and tau_hat_y vanishes.
+ShearSymbol geometrical_symbol(double kx, double ky, double A, double B);
+
 class ShearKernel2D {
 public:
-  ShearKernel2D(std::size_t nx, std::size_t ny, double dx, double dy, bool periodic_x, double A,
-                double B, bool measure_plans = true);
+  // The symbol is evaluated once per mode here (kx >= 0: the real transform's half spectrum).
+  ShearKernel2D(std::size_t nx, std::size_t ny, double dx, double dy, bool periodic_x,
+                const ShearSymbolFunction& symbol, bool measure_plans = true);
   ~ShearKernel2D();
   ShearKernel2D(const ShearKernel2D&) = delete;
   ShearKernel2D& operator=(const ShearKernel2D&) = delete;
@@ -25,9 +35,14 @@ public:
   void perturbation(std::span<const double> surface, std::span<double> tau_hat_x,
                     std::span<double> tau_hat_y);
 
+  // The largest of f(kx, symbol) over the transform's modes, for step bounds.
+  double max_over_modes(const std::function<double(double kx, ShearSymbol)>& f) const;
+
 private:
   std::size_t nx_, ny_, n_fft_x_;
+  double dkx_, dky_; // wavenumber spacings (1/m)
   bool periodic_;
+  double wavenumber_y(std::size_t j) const;               // of row j of the spectrum (1/m)
   std::vector<std::complex<double>> symbol_x_, symbol_y_; // (ny, n_fft_x/2+1), over n_fft
   double* real_ = nullptr;
   std::complex<double>* spectrum_ = nullptr;

@@ -21,6 +21,11 @@ std::complex<double> omega_continuous(const LinearBed& bed, double k);
 // per cell (see saturation.hpp).
 std::complex<double> omega_discrete(const LinearBed& bed, double k, double dx, double beta);
 
+// The same with any shear symbol (tau_hat1 over h at k, 1/m) in place of A(|k| + iBk), e.g. the
+// streamwise part of a 2D kernel's mode (bed.A and bed.B are then unused).
+std::complex<double> omega_discrete(const LinearBed& bed, std::complex<double> shear_symbol,
+                                    double k, double dx, double beta);
+
 // Largest |omega| over the modes of an n-cell grid: the spectral radius of the linearised
 // operator dh/dt = L h, which bounds the explicit step.
 double spectral_radius(const LinearBed& bed, std::size_t n, double dx, double beta);

@@ -16,6 +16,7 @@ struct Scales {
   double tau_threshold;     // transport threshold stress (Pa), from theta_t
   double shields;           // theta of the undisturbed flow
   double u_threshold;       // transport threshold shear velocity (m/s)
+  double roughness_length;  // z0 of Weng's kernel (m): given, or d/30 (§2.3)
 };
 Scales derive_scales(const ModelParams& p);
 Scales derive_scales(const ModelParams& p, double u_star);
