@@ -1,9 +1,12 @@
-// Cost of one time step of the profile model beside the cost of the FFTW transforms it needs.
-// One SSP-RK3 step evaluates the fluxes three times, so it needs three r2c + c2r pairs.
+// Cost of one time step of the profile, sliced and full 3D models beside the cost of the FFTW
+// transforms it needs. One SSP-RK3 step evaluates the fluxes three times, so it needs three
+// r2c + c2r pairs: 1D, batched over the slices, or 2D with a second c2r for tau_y (full).
 //   build/release/bench/bench_step --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 #include <fftw3.h>
 
+#include <algorithm>
+#include <cmath>
 #include <complex>
 #include <vector>
 
@@ -49,6 +52,68 @@ void BM_ProfileStep(benchmark::State& st) {
                                                      benchmark::Counter::kInvert);
 }
 
+// A subaqueous cone (0.1 m radius, 30 mm high, steeper than repose) on nx x ny cells of 2 mm,
+// advanced 20 steps so that it has avalanched and grown a bubble.
+void BM_SlicedStep(benchmark::State& st) {
+  const auto nx = static_cast<std::size_t>(st.range(0)), ny = static_cast<std::size_t>(st.range(1));
+  const double d = 2e-3;
+  ModelParams p;
+  p.grid = {nx, d * static_cast<double>(nx), Boundary::periodic};
+  p.slices = {
+      ny, d * static_cast<double>(ny), true, Coupling::flux_proportional, 0.0, st.range(2) != 0};
+  std::vector<double> floor(nx * ny, 0.0);
+  State s;
+  s.h.resize(nx * ny);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      s.h[j * nx + i] = std::max(
+          1e-4,
+          0.03 - 0.3 * std::hypot(d * (static_cast<double>(i) - 0.3 * static_cast<double>(nx)),
+                                  d * (static_cast<double>(j) - 0.5 * static_cast<double>(ny))));
+  SlicedModel model(p, floor);
+  ExplicitStepper stepper(model);
+  StepControl control;
+  for (int k = 0; k < 20; ++k)
+    stepper.step(model, s, control, 1e9);
+  for (auto _ : st) {
+    stepper.step(model, s, control, 1e9);
+    benchmark::DoNotOptimize(s.h.data());
+  }
+  const double cells = static_cast<double>(nx * ny);
+  st.counters["cells"] = cells;
+  st.counters["ns_per_cell"] = benchmark::Counter(
+      cells, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+// The transforms of one flux evaluation: rows of n cells (batched, `rows` of them), or one 2D
+// transform of rows x n with two inverse transforms (tau_x and tau_y) when `two_d` is set.
+void BM_FftPairs(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0)), rows = static_cast<int>(st.range(1));
+  const bool two_d = st.range(2) != 0;
+  const int modes = n / 2 + 1;
+  double* real = fftw_alloc_real(static_cast<std::size_t>(n * rows));
+  fftw_complex* spec = fftw_alloc_complex(static_cast<std::size_t>(modes * rows));
+  fftw_plan fwd = two_d ? fftw_plan_dft_r2c_2d(rows, n, real, spec, FFTW_MEASURE)
+                        : fftw_plan_many_dft_r2c(1, &n, rows, real, nullptr, 1, n, spec, nullptr, 1,
+                                                 modes, FFTW_MEASURE);
+  fftw_plan bwd = two_d ? fftw_plan_dft_c2r_2d(rows, n, spec, real, FFTW_MEASURE)
+                        : fftw_plan_many_dft_c2r(1, &n, rows, spec, nullptr, 1, modes, real,
+                                                 nullptr, 1, n, FFTW_MEASURE);
+  for (int i = 0; i < n * rows; ++i)
+    real[i] = 1e-3 * (i % 17);
+  for (auto _ : st) {
+    fftw_execute(fwd);
+    fftw_execute(bwd);
+    if (two_d)
+      fftw_execute(bwd);
+    benchmark::DoNotOptimize(real);
+  }
+  fftw_destroy_plan(fwd);
+  fftw_destroy_plan(bwd);
+  fftw_free(real);
+  fftw_free(spec);
+}
+
 void BM_FftPair(benchmark::State& st) {
   const auto n = static_cast<int>(st.range(0));
   double* real = fftw_alloc_real(static_cast<std::size_t>(n));
@@ -72,4 +137,17 @@ void BM_FftPair(benchmark::State& st) {
 
 BENCHMARK(BM_ProfileStep)->Arg(1024)->Arg(4096)->Arg(16384)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FftPair)->Arg(1024)->Arg(4096)->Arg(16384)->Unit(benchmark::kMicrosecond);
+// {nx, ny, full}: sliced at 256 x 256 and 1024 x 256, full at 256 x 256 and 512 x 512.
+BENCHMARK(BM_SlicedStep)
+    ->Args({256, 256, 0})
+    ->Args({1024, 256, 0})
+    ->Args({256, 256, 1})
+    ->Args({512, 512, 1})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FftPairs)
+    ->Args({256, 256, 0})
+    ->Args({1024, 256, 0})
+    ->Args({256, 256, 1})
+    ->Args({512, 512, 1})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
