@@ -17,3 +17,7 @@ file(GLOB verification_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verif
 foreach(t ${unit_tests} ${verification_tests})
   dunes_test(${t})
 endforeach()
+
+# The plotting scripts on short real runs (Debian's python3-matplotlib, -xarray, -netcdf4).
+add_test(NAME plot_scripts
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_scripts.sh $<TARGET_FILE:dunes> ${PROJECT_SOURCE_DIR})
