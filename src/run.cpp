@@ -36,9 +36,7 @@ double sand_volume(std::span<const double> h, std::span<const double> floor, dou
   return sum * dx;
 }
 
-namespace {
-
-SimulationSettings settings_of(const SceneParams& p) {
+SimulationSettings simulation_settings(const SceneParams& p) {
   SimulationSettings s;
   s.control.cfl = p.time.cfl;
   s.control.max_dh = p.time.max_dh_diameters * p.model.grains.diameter;
@@ -46,6 +44,8 @@ SimulationSettings settings_of(const SceneParams& p) {
   s.max_steps = p.time.max_steps;
   return s;
 }
+
+namespace {
 
 TrackerSettings tracker_settings(const SceneParams& p) {
   const auto& m = p.model;
@@ -129,7 +129,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   DuneTracker tracker(grid, central_floor, ts);
   State state;
   state.h = std::move(bed.h);
-  Simulation sim(model, std::move(state), settings_of(p));
+  Simulation sim(model, std::move(state), simulation_settings(p));
   const auto schedule = schedule_of(p);
   sim.set_phases(phases_of(schedule, tracker, ts, grid, central_floor, central));
 

@@ -47,6 +47,23 @@ void Simulation::check_finite() const {
   }
 }
 
+void Simulation::step(double target) {
+  if (state_.steps >= settings_.max_steps)
+    throw NumericalError("the run reached time.max_steps = " + std::to_string(settings_.max_steps) +
+                         " at t = " + std::to_string(state_.time) + " s");
+  last_ = stepper_.step(model_, state_, settings_.control, target - state_.time);
+  // Times closer than this count as reached (round-off in t + dt).
+  if (std::isfinite(target) &&
+      std::abs(state_.time - target) <= 1e-12 * std::max(1.0, std::abs(target)))
+    state_.time = target; // land exactly on the event
+  if (!(last_.dt > 0.0) || last_.dt < 1e-14 * std::max(1.0, state_.time))
+    throw NumericalError("the time step collapsed to " + std::to_string(last_.dt) +
+                         " s at t = " + std::to_string(state_.time) + " s");
+  check_finite();
+  for (auto& f : on_step_)
+    f(*this);
+}
+
 void Simulation::run(double duration) {
   const Flow flow = model_.flow();
   phases_ = {Phase{flow, [duration](const Simulation&) { return duration; }, {}}};
@@ -91,22 +108,10 @@ void Simulation::run_phase() {
   if (phase_ == 0)
     fire_due(false);
   while (state_.time + slack < end && !stop_requested_) {
-    if (state_.steps >= settings_.max_steps)
-      throw NumericalError(
-          "the run reached time.max_steps = " + std::to_string(settings_.max_steps) +
-          " at t = " + std::to_string(state_.time) + " s");
     double target = end;
     for (const auto& s : on_time_)
       target = std::min(target, s.next);
-    last_ = stepper_.step(model_, state_, settings_.control, target - state_.time);
-    if (std::abs(state_.time - target) <= slack)
-      state_.time = target; // land exactly on the event
-    if (!(last_.dt > 0.0) || last_.dt < 1e-14 * std::max(1.0, state_.time))
-      throw NumericalError("the time step collapsed to " + std::to_string(last_.dt) +
-                           " s at t = " + std::to_string(state_.time) + " s");
-    check_finite();
-    for (auto& f : on_step_)
-      f(*this);
+    step(target);
     const bool over = state_.time + slack >= end;
     if (!over)
       fire_due(false);

@@ -8,6 +8,7 @@
 #include "dunes/initial.hpp"
 #include "dunes/io/scene.hpp"
 #include "dunes/model.hpp"
+#include "dunes/simulation.hpp"
 
 namespace dunes {
 
@@ -39,6 +40,9 @@ struct RunSummary {
 
 // The initial bed of a scene, read from initial.file where the scene says so.
 InitialBed initial_bed(const Scene& scene);
+
+// The step control and guards of a scene's [time] section.
+SimulationSettings simulation_settings(const SceneParams& p);
 
 // Sum of (h - h_ne) dx, compensated so that its own round-off stays far below 1e-12 (m^2).
 double sand_volume(std::span<const double> h, std::span<const double> floor, double dx);

@@ -59,10 +59,17 @@ public:
   void run();                // the schedule
   void run(double duration); // one phase with the model's current flow
   void request_stop() { stop_requested_ = true; }
+  // One step with the model's current flow towards the time `target` (s): at most target - t
+  // long and landed exactly on `target` when it gets there, with the guards of run() (step
+  // collapse, finite state, time.max_steps) and the every_step callbacks. run() takes its steps
+  // through this; a coupler driving the time loop itself (bmi.hpp) calls it directly.
+  void step(double target = std::numeric_limits<double>::infinity());
 
   SlicedModel& model() { return model_; }
   const SlicedModel& model() const { return model_; }
   const State& state() const { return state_; }
+  // For a coupler that changes the bed between steps (bmi.hpp); the time loop owns it otherwise.
+  State& state() { return state_; }
   const StepReport& last_step() const { return last_; }
   std::size_t phase() const { return phase_; } // index of the current phase
   std::size_t phase_count() const { return phases_.size(); }

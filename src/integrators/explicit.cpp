@@ -15,6 +15,17 @@ void account_boundaries(const SlicedModel& model, const std::vector<double>& q, 
 }
 } // namespace
 
+double allowed_step(const SlicedModel& model, std::span<const double> dhdt,
+                    const StepControl& control) {
+  double rate = 0.0;
+  for (double v : dhdt)
+    rate = std::max(rate, std::abs(v));
+  double dt = std::min(model.stable_step(control.cfl), control.max_dt);
+  if (rate > 0.0)
+    dt = std::min(dt, control.max_dh / rate);
+  return dt;
+}
+
 ExplicitStepper::ExplicitStepper(const SlicedModel& model)
     : q_(model.flux_size()), dhdt_(model.cells()), h1_(model.cells()), h2_(model.cells()) {}
 
@@ -33,13 +44,8 @@ StepReport ExplicitStepper::step(SlicedModel& model, State& s, const StepControl
   // Stage 1 fluxes without the floor limit first: they set the step.
   model.face_fluxes(h, 0.0, q_);
   model.tendency(q_, dhdt_);
-  double rate = 0.0;
-  for (double v : dhdt_)
-    rate = std::max(rate, std::abs(v));
   r.dt_stability = model.stable_step(c.cfl);
-  double dt = std::min({r.dt_stability, c.max_dt, dt_limit});
-  if (rate > 0.0)
-    dt = std::min(dt, c.max_dh / rate);
+  const double dt = std::min(allowed_step(model, dhdt_, c), dt_limit);
   r.dt = dt;
 
   // SSP-RK3 (Shu & Osher 1988): h1 = h + dt f(h); h2 = 3/4 h + 1/4 (h1 + dt f(h1));

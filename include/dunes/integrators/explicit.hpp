@@ -4,6 +4,7 @@
 // the sand available above the floor, and the stages are convex combinations, so the step keeps
 // h >= h_ne and conserves sand exactly; avalanches are a projection after the step.
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "dunes/model.hpp"
@@ -31,6 +32,13 @@ struct StepReport {
   double dt_stability = 0.0; // the stability limit that step had
   AvalancheReport avalanche;
 };
+
+// The step (s) `control` allows after the model's last flux evaluation, unlimited by the floor,
+// whose tendency is `dhdt`: the stability limit at control.cfl, the longest step and the cap on
+// the bed change (physics.md §10.4). The next step() from that state takes exactly this long,
+// unless the caller's next event comes first.
+double allowed_step(const SlicedModel& model, std::span<const double> dhdt,
+                    const StepControl& control);
 
 class ExplicitStepper {
 public:
