@@ -60,6 +60,7 @@ add_library(dunes_core
   src/io/output.cpp
   src/io/profile_reader.cpp
   src/run.cpp
+  src/bmi.cpp
   src/check.cpp
   src/diagnostics/shape.cpp
   src/diagnostics/steady.cpp

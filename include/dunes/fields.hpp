@@ -1,6 +1,6 @@
 #pragma once
 // The table of output fields: each declared once with its name, units and meaning. It drives the
-// netCDF variables and their attributes (io/output.hpp).
+// netCDF variables and their attributes (io/output.hpp) and the variables of the BMI (bmi.hpp).
 #include <span>
 #include <string_view>
 
@@ -8,12 +8,18 @@ namespace dunes {
 
 enum class FieldLocation { cell, face, series };
 
+// How the BMI exchanges a field: not at all, read only, or read and set by a driver.
+enum class BmiRole { none, output, input_output };
+
 struct FieldInfo {
   std::string_view name;
   std::string_view units;
   std::string_view long_name;
   FieldLocation location;
   std::string_view standard_name = ""; // CF standard name where one exists
+  std::string_view csdms_name = "";    // CSDMS Standard Name: the field's BMI variable name
+  BmiRole bmi = BmiRole::none;
+  std::string_view parameter = ""; // scene parameter "section.key" a BMI input stands for
 };
 
 // Every field a profile run writes, in output order.

@@ -1,0 +1,400 @@
+// The BMI 2.0 of the dune model, one group per area: control, information, time, values, grids,
+// two instances at once, unknown names. Small scenes (64 cells): the file runs in about a second.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dunes/bmi.hpp"
+#include "dunes/fields.hpp"
+#include "dunes/grid.hpp"
+#include "dunes/run.hpp"
+#include "dunes/simulation.hpp"
+
+using namespace dunes;
+
+namespace {
+
+const std::string bed = "bed_surface__elevation";
+const std::string stress = "bed_surface_flow__shear_stress";
+const std::string flux = "bed_sand__bulk_volume_flux_per_unit_width";
+const std::string surface = "flow_bottom_surface__elevation";
+const std::string u_star = "bed_surface_flow__shear_velocity";
+const std::string direction = "bed_surface_flow__x_direction_sign";
+
+// An off-centre heap on a short ring (water defaults), so that its mirror image differs.
+const std::string small_heap = R"(
+[grid]
+nx = 64
+length = 0.4
+[initial]
+shape = "heap"
+height = 0.02
+length = 0.12
+centre = 0.15
+)";
+
+Scene scene(const std::vector<std::string>& overrides = {}) {
+  return parse_scene(small_heap + "[time]\nduration = 20.0\n", "<bmi test>", overrides);
+}
+
+BmiDunes initialized(const Scene& s = scene()) {
+  BmiDunes m;
+  m.InitializeScene(s);
+  return m;
+}
+
+std::vector<double> values(BmiDunes& m, const std::string& name) {
+  std::vector<double> v(static_cast<std::size_t>(m.GetGridSize(m.GetVarGrid(name))));
+  m.GetValue(name, v.data());
+  return v;
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(nothing thrown)";
+}
+
+} // namespace
+
+TEST(BmiControl, InitializeReadsTheSceneFile) {
+  BmiDunes m;
+  m.Initialize(DUNES_SOURCE_DIR "/configs/verification/flat_bed_sinusoid.toml");
+  EXPECT_EQ(m.GetCurrentTime(), 0.0);
+  EXPECT_EQ(m.GetEndTime(), 60.0);   // time.duration
+  EXPECT_EQ(m.GetGridSize(0), 1024); // grid.nx
+  EXPECT_THROW(m.Initialize(DUNES_SOURCE_DIR "/tests/no_such_scene.toml"), SceneError);
+}
+
+TEST(BmiControl, UpdateUntilIsTheSimulationsOwnRun) {
+  // The BMI drives the existing time loop: the same bed, bit for bit, as Simulation::run.
+  const Scene s = scene();
+  InitialBed b = initial_bed(s);
+  SlicedModel model(s.params.model, b.floor);
+  Simulation sim(model, State{.h = b.h}, simulation_settings(s.params));
+  sim.run(3.7);
+
+  BmiDunes m = initialized(s);
+  m.UpdateUntil(3.7);
+  EXPECT_EQ(m.GetCurrentTime(), 3.7);
+  EXPECT_EQ(values(m, bed), sim.state().h);
+}
+
+TEST(BmiControl, UpdateTakesOneStableStep) {
+  BmiDunes m = initialized();
+  for (int i = 0; i < 3; ++i) {
+    const double t = m.GetCurrentTime(), dt = m.GetTimeStep();
+    m.Update();
+    EXPECT_DOUBLE_EQ(m.GetCurrentTime(), t + dt);
+  }
+  EXPECT_GT(m.GetCurrentTime(), 0.0);
+}
+
+TEST(BmiControl, UpdateUntilRefusesThePast) {
+  BmiDunes m = initialized();
+  m.UpdateUntil(1.0);
+  m.UpdateUntil(1.0); // already there: nothing to do
+  EXPECT_EQ(m.GetCurrentTime(), 1.0);
+  EXPECT_THROW(m.UpdateUntil(0.5), std::invalid_argument);
+  EXPECT_THROW(m.UpdateUntil(NAN), std::invalid_argument);
+}
+
+TEST(BmiControl, FinalizeEndsTheModelAndInitializeStartsAgain) {
+  BmiDunes m = initialized();
+  m.UpdateUntil(1.0);
+  m.Finalize();
+  EXPECT_THROW(m.GetCurrentTime(), std::logic_error);
+  EXPECT_THROW(m.Update(), std::logic_error);
+  m.InitializeScene(scene());
+  EXPECT_EQ(m.GetCurrentTime(), 0.0);
+}
+
+TEST(BmiControl, AScheduleIsRefusedBecauseTheDriverSetsTheFlow) {
+  const Scene s =
+      parse_scene(small_heap + "[[flow.phase]]\ndirection = -1\nduration = 5.0\n", "<scheduled>");
+  BmiDunes m;
+  try {
+    m.InitializeScene(s);
+    FAIL() << "a scene with a schedule was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("<scheduled>"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(direction), std::string::npos) << e.what();
+  }
+}
+
+TEST(BmiControl, AReversedFlowSetByTheDriverIsTheMirrorImage) {
+  BmiDunes forward = initialized(), reversed = initialized();
+  std::vector<double> h = values(reversed, bed);
+  mirror_cells(h);
+  reversed.SetValue(bed, h.data());
+  int minus = -1;
+  reversed.SetValue(direction, &minus);
+  forward.UpdateUntil(4.0);
+  reversed.UpdateUntil(4.0);
+  std::vector<double> back = values(reversed, bed);
+  mirror_cells(back);
+  EXPECT_EQ(back, values(forward, bed));
+}
+
+TEST(BmiInfo, VariablesAreTheFieldTablesWithTheirUnits) {
+  BmiDunes m = initialized();
+  EXPECT_EQ(m.GetComponentName(), "dunes");
+  EXPECT_EQ(m.GetInputVarNames(), (std::vector<std::string>{bed, direction, u_star}));
+  EXPECT_EQ(m.GetInputItemCount(), 3);
+  const auto outputs = m.GetOutputVarNames();
+  EXPECT_EQ(m.GetOutputItemCount(), static_cast<int>(outputs.size()));
+  for (const auto& name : {bed, surface, stress, flux, direction, u_star})
+    EXPECT_NE(std::find(outputs.begin(), outputs.end(), name), outputs.end()) << name;
+  for (const auto& f : output_fields()) {
+    if (f.bmi == BmiRole::none)
+      continue;
+    const std::string name(f.csdms_name);
+    EXPECT_EQ(m.GetVarUnits(name), f.units) << name;
+    EXPECT_EQ(m.GetVarLocation(name), "node") << name;
+    const int grid = m.GetVarGrid(name);
+    EXPECT_EQ(m.GetVarNbytes(name), m.GetVarItemsize(name) * m.GetGridSize(grid)) << name;
+  }
+  EXPECT_EQ(m.GetVarUnits(stress), "Pa");
+  EXPECT_EQ(m.GetVarUnits(flux), "m2 s-1");
+  EXPECT_EQ(m.GetVarType(bed), "double");
+  EXPECT_EQ(m.GetVarItemsize(bed), 8);
+  EXPECT_EQ(m.GetVarType(direction), "int"); // flow.direction is an integer parameter
+  EXPECT_EQ(m.GetVarItemsize(direction), 4);
+  EXPECT_EQ(m.GetVarNbytes(flux), 8 * 65);
+}
+
+TEST(BmiTime, SecondsFromZeroToTheScenesDuration) {
+  BmiDunes m = initialized(scene({"time.duration=7.5"}));
+  EXPECT_EQ(m.GetTimeUnits(), "s");
+  EXPECT_EQ(m.GetStartTime(), 0.0);
+  EXPECT_EQ(m.GetEndTime(), 7.5);
+  EXPECT_EQ(m.GetCurrentTime(), 0.0);
+  const double dt = m.GetTimeStep();
+  EXPECT_GT(dt, 0.0);
+  EXPECT_LE(dt, 10.0); // time.max_dt
+}
+
+TEST(BmiTime, TheStepFollowsTheFlow) {
+  BmiDunes m = initialized(scene({"time.max_dt=3.0"}));
+  const double moving = m.GetTimeStep();
+  EXPECT_LT(moving, 3.0); // the stability limit or the bed-change cap binds
+  int stopped = 0;
+  m.SetValue(direction, &stopped);
+  EXPECT_EQ(m.GetTimeStep(), 3.0); // nothing moves: the longest step
+  m.Update();
+  EXPECT_EQ(m.GetCurrentTime(), 3.0);
+}
+
+TEST(BmiValues, GetValueAndThePointerSeeTheModelsBed) {
+  const Scene s = scene();
+  BmiDunes m = initialized(s);
+  EXPECT_EQ(values(m, bed), initial_bed(s).h);
+  auto* h = static_cast<double*>(m.GetValuePtr(bed));
+  auto* tau = static_cast<double*>(m.GetValuePtr(stress));
+  m.UpdateUntil(2.0);
+  EXPECT_EQ(static_cast<double*>(m.GetValuePtr(bed)), h); // the storage stays put
+  EXPECT_EQ(std::vector<double>(h, h + 64), values(m, bed));
+  EXPECT_EQ(std::vector<double>(tau, tau + 64), values(m, stress));
+  h[5] += 1e-4; // a driver may change the bed in place
+  EXPECT_EQ(values(m, bed)[5], h[5]);
+}
+
+TEST(BmiValues, StressScalesWithTheShearVelocitySquared) {
+  // tau = rho u*^2 (1 + tau_hat1) with tau_hat1 from the topography alone (physics.md §2.1).
+  BmiDunes m = initialized();
+  const std::vector<double> before = values(m, stress);
+  double u = 0.0;
+  m.GetValue(u_star, &u);
+  EXPECT_EQ(u, 0.103);
+  double slower = 0.08;
+  m.SetValue(u_star, &slower);
+  const std::vector<double> after = values(m, stress);
+  const double ratio = (0.08 * 0.08) / (0.103 * 0.103);
+  double largest = 0.0;
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    EXPECT_NEAR(after[i], ratio * before[i], 1e-12 * before[i]) << i;
+    largest = std::max(largest, before[i]);
+  }
+  EXPECT_GT(largest, 1000.0 * 0.103 * 0.103); // the speed-up over the heap
+}
+
+TEST(BmiValues, FluxFollowsTheFlowDirection) {
+  BmiDunes m = initialized();
+  const std::vector<double> q = values(m, flux);
+  EXPECT_EQ(q.front(), q.back()); // a ring: face 0 is face nx
+  EXPECT_GT(*std::max_element(q.begin(), q.end()), 0.0);
+  EXPECT_GE(*std::min_element(q.begin(), q.end()), 0.0);
+  int minus = -1;
+  m.SetValue(direction, &minus);
+  const std::vector<double> back = values(m, flux);
+  EXPECT_LT(*std::min_element(back.begin(), back.end()), 0.0);
+  EXPECT_LE(*std::max_element(back.begin(), back.end()), 0.0);
+  int stopped = 0;
+  m.SetValue(direction, &stopped);
+  for (double v : values(m, flux))
+    EXPECT_EQ(v, 0.0);
+  for (double v : values(m, stress))
+    EXPECT_EQ(v, 0.0);
+  EXPECT_EQ(values(m, surface), values(m, bed));
+}
+
+TEST(BmiValues, InputsOutsideTheirAllowedValuesAreRefused) {
+  BmiDunes m = initialized();
+  double too_fast = 11.0;
+  const std::string why = message_of([&] { m.SetValue(u_star, &too_fast); });
+  EXPECT_NE(why.find("flow.u_star"), std::string::npos) << why;
+  EXPECT_NE(why.find("[0, 10]"), std::string::npos) << why;
+  int sideways = 2;
+  EXPECT_THROW(m.SetValue(direction, &sideways), std::invalid_argument);
+  int now = 0;
+  m.GetValue(direction, &now);
+  EXPECT_EQ(now, 1); // unchanged
+
+  std::vector<double> h = values(m, bed);
+  const std::vector<double> kept = h;
+  h[7] = -1e-3; // below the floor at 0
+  const std::string below = message_of([&] { m.SetValue(bed, h.data()); });
+  EXPECT_NE(below.find("floor"), std::string::npos) << below;
+  EXPECT_EQ(values(m, bed), kept); // nothing changed
+  double tau = 1.0;
+  EXPECT_NE(message_of([&] { m.SetValue(stress, &tau); }).find("is an output"), std::string::npos);
+  EXPECT_THROW(m.GetValuePtr(u_star), std::invalid_argument);
+}
+
+TEST(BmiValues, AtIndices) {
+  BmiDunes m = initialized();
+  int inds[] = {3, 40};
+  double set[] = {0.004, 0.005}, got[2] = {};
+  m.SetValueAtIndices(bed, inds, 2, set);
+  m.GetValueAtIndices(bed, got, inds, 2);
+  EXPECT_EQ(got[0], 0.004);
+  EXPECT_EQ(got[1], 0.005);
+  EXPECT_EQ(values(m, bed)[40], 0.005);
+  int zero[] = {0}, minus[] = {-1};
+  m.SetValueAtIndices(direction, zero, 1, minus);
+  int dir = 0;
+  m.GetValueAtIndices(direction, &dir, zero, 1);
+  EXPECT_EQ(dir, -1);
+  int outside[] = {64};
+  EXPECT_THROW(m.GetValueAtIndices(bed, got, outside, 1), std::out_of_range);
+  EXPECT_THROW(m.SetValueAtIndices(bed, outside, 1, set), std::out_of_range);
+  int one[] = {1};
+  EXPECT_THROW(m.GetValueAtIndices(u_star, got, one, 1), std::out_of_range);
+}
+
+TEST(BmiGrid, AProfileIsOneSliceOfUnitWidth) {
+  BmiDunes m = initialized();
+  const double dx = 0.4 / 64;
+  int shape[2];
+  double spacing[2], origin[2];
+  const int cells = m.GetVarGrid(bed), faces = m.GetVarGrid(flux), scalar = m.GetVarGrid(u_star);
+  EXPECT_EQ(m.GetGridType(cells), "uniform_rectilinear");
+  EXPECT_EQ(m.GetGridRank(cells), 2);
+  EXPECT_EQ(m.GetGridSize(cells), 64);
+  m.GetGridShape(cells, shape);
+  EXPECT_EQ(shape[0], 1);
+  EXPECT_EQ(shape[1], 64);
+  m.GetGridSpacing(cells, spacing);
+  EXPECT_EQ(spacing[0], 1.0);
+  EXPECT_DOUBLE_EQ(spacing[1], dx);
+  m.GetGridOrigin(cells, origin);
+  EXPECT_EQ(origin[0], 0.5);
+  EXPECT_DOUBLE_EQ(origin[1], 0.5 * dx); // nodes at the cell centres
+  EXPECT_EQ(m.GetGridType(faces), "uniform_rectilinear");
+  m.GetGridShape(faces, shape);
+  EXPECT_EQ(shape[1], 65);
+  m.GetGridOrigin(faces, origin);
+  EXPECT_EQ(origin[1], 0.0);
+  EXPECT_EQ(m.GetVarGrid(stress), cells);
+  EXPECT_EQ(m.GetGridType(scalar), "scalar");
+  EXPECT_EQ(m.GetGridRank(scalar), 0);
+  EXPECT_EQ(m.GetGridSize(scalar), 1);
+  EXPECT_EQ(m.GetVarGrid(direction), scalar);
+}
+
+TEST(BmiGrid, ASlicedBedIsRowMajorNyByNx) {
+  const Scene s = scene({"slices.ny=4", "slices.width=0.02"});
+  BmiDunes m = initialized(s);
+  const int cells = m.GetVarGrid(bed);
+  int shape[2];
+  double spacing[2];
+  m.GetGridShape(cells, shape);
+  EXPECT_EQ(shape[0], 4);
+  EXPECT_EQ(shape[1], 64);
+  m.GetGridSpacing(cells, spacing);
+  EXPECT_DOUBLE_EQ(spacing[0], 0.005);
+  EXPECT_EQ(m.GetVarNbytes(bed), 8 * 4 * 64);
+  EXPECT_EQ(m.GetGridSize(m.GetVarGrid(flux)), 4 * 65);
+  EXPECT_EQ(values(m, bed), initial_bed(s).h); // slice j at [64 j, 64 (j + 1))
+}
+
+TEST(BmiGrid, FunctionsOfOtherGridTypesAndUnknownGridsAreRefused) {
+  BmiDunes m = initialized();
+  const int scalar = m.GetVarGrid(u_star);
+  int shape[2];
+  double xs[65];
+  EXPECT_THROW(m.GetGridShape(scalar, shape), std::logic_error);
+  EXPECT_THROW(m.GetGridX(0, xs), std::logic_error);
+  EXPECT_THROW(m.GetGridNodeCount(0), std::logic_error);
+  EXPECT_THROW(m.GetGridFaceNodes(0, shape), std::logic_error);
+  const std::string why = message_of([&] { m.GetGridSize(3); });
+  EXPECT_NE(why.find("no grid 3"), std::string::npos) << why;
+  EXPECT_THROW(m.GetGridType(-1), std::invalid_argument);
+}
+
+TEST(BmiTwoInstances, EachKeepsItsOwnState) {
+  // Stepped alternately, with different flows, each ends as it would alone.
+  BmiDunes fast = initialized(), slow = initialized();
+  double u = 0.08;
+  slow.SetValue(u_star, &u);
+  for (int i = 0; i < 4; ++i) {
+    fast.Update();
+    slow.Update();
+  }
+  fast.UpdateUntil(3.0);
+  slow.UpdateUntil(3.0);
+
+  BmiDunes alone = initialized();
+  for (int i = 0; i < 4; ++i)
+    alone.Update();
+  alone.UpdateUntil(3.0);
+  EXPECT_EQ(values(fast, bed), values(alone, bed));
+  EXPECT_NE(values(slow, bed), values(alone, bed));
+  std::vector<BmiDunes> moved;
+  moved.push_back(std::move(slow)); // a model moves with its state
+  EXPECT_EQ(moved[0].GetCurrentTime(), 3.0);
+}
+
+TEST(BmiUnknownNames, AreRefusedWithTheValidOnes) {
+  BmiDunes m = initialized();
+  double buffer[64];
+  int index[] = {0};
+  const std::vector<std::function<void()>> uses = {
+      [&] { m.GetVarGrid("bed_elevation"); },
+      [&] { m.GetVarType("bed_elevation"); },
+      [&] { m.GetVarUnits("bed_elevation"); },
+      [&] { m.GetVarItemsize("bed_elevation"); },
+      [&] { m.GetVarNbytes("bed_elevation"); },
+      [&] { m.GetVarLocation("bed_elevation"); },
+      [&] { m.GetValue("bed_elevation", buffer); },
+      [&] { m.GetValuePtr("bed_elevation"); },
+      [&] { m.GetValueAtIndices("bed_elevation", buffer, index, 1); },
+      [&] { m.SetValue("bed_elevation", buffer); },
+      [&] { m.SetValueAtIndices("bed_elevation", index, 1, buffer); }};
+  for (const auto& use : uses) {
+    const std::string why = message_of(use);
+    EXPECT_NE(why.find("'bed_elevation'"), std::string::npos) << why;
+    for (const auto& name : m.GetOutputVarNames())
+      EXPECT_NE(why.find(name), std::string::npos) << why;
+  }
+  BmiDunes fresh; // names are known before Initialize, the sizes are not
+  EXPECT_EQ(fresh.GetVarUnits(bed), "m");
+  EXPECT_THROW(fresh.GetVarNbytes(bed), std::logic_error);
+}
