@@ -6,6 +6,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+include(GNUInstallDirs)
+
 option(DUNES_WERROR "Treat compiler warnings as errors" OFF)
 option(DUNES_BUILD_TESTS "Build the test suite" ON)
 option(DUNES_BUILD_BENCH "Build the benchmarks" ON)
@@ -73,7 +75,9 @@ add_library(dunes_core
 add_library(dunes::core ALIAS dunes_core)
 target_include_directories(dunes_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(dunes_core PUBLIC cxx_std_20) # the public headers use C++20
+set_target_properties(dunes_core PROPERTIES EXPORT_NAME core) # dunes::core, as in the build tree
 target_link_libraries(dunes_core
   PUBLIC Eigen3::Eigen
   PRIVATE PkgConfig::FFTW3 netCDF::netcdf tomlplusplus::tomlplusplus)
@@ -82,6 +86,26 @@ target_compile_options(dunes_core PRIVATE ${DUNES_WARNINGS})
 add_executable(dunes src/cli/main.cpp)
 target_link_libraries(dunes PRIVATE dunes_core CLI11::CLI11)
 target_compile_options(dunes PRIVATE ${DUNES_WARNINGS})
+
+# Install: the CLI, the library, the public headers and the CMake package `dunes` (dunes::core);
+# dunesConfig.cmake finds the dependencies the installed static library links with.
+include(CMakePackageConfigHelpers)
+set(DUNES_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/dunes)
+install(TARGETS dunes RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS dunes_core EXPORT dunesTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/dunes DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT dunesTargets NAMESPACE dunes:: DESTINATION ${DUNES_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/dunesConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/dunesConfig.cmake
+  INSTALL_DESTINATION ${DUNES_INSTALL_CMAKEDIR})
+# Before 1.0 a minor version may change the interface.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dunesConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dunesConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/dunesConfigVersion.cmake
+  DESTINATION ${DUNES_INSTALL_CMAKEDIR})
 
 if(DUNES_BUILD_TESTS)
   enable_testing()

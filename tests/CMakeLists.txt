@@ -17,3 +17,11 @@ file(GLOB verification_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verif
 foreach(t ${unit_tests} ${verification_tests})
   dunes_test(${t})
 endforeach()
+
+# The installed package: `cmake --install` into a temporary prefix, then a project outside the
+# tree finds it with find_package(dunes) and runs a scene through the BMI (about 20 s).
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/check_install.sh ${CMAKE_COMMAND}
+          ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER} ${CMAKE_GENERATOR} "${CMAKE_BUILD_TYPE}"
+          "${CMAKE_CXX_FLAGS}")
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
