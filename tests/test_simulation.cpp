@@ -38,6 +38,31 @@ TEST(Simulation, CallbacksLandExactlyOnTheirTimes) {
   EXPECT_EQ(sim.state().time, 1.0);
 }
 
+TEST(Simulation, AStepTakesTheAllowedLengthOrLandsOnItsTarget) {
+  SlicedModel model(ring(), std::vector<double>(128, 0.0));
+  State s;
+  s.h = bump(128);
+  SimulationSettings settings;
+  // The length the stepper allows from the initial bed.
+  std::vector<double> q(model.flux_size()), dhdt(model.cells());
+  model.face_fluxes(s.h, 0.0, q);
+  model.tendency(q, dhdt);
+  const double allowed = allowed_step(model, dhdt, settings.control);
+  ASSERT_GT(allowed, 0.0);
+  ASSERT_LT(allowed, settings.control.max_dt);
+
+  Simulation sim(model, s, settings);
+  int observed = 0;
+  sim.every_step([&](Simulation&) { ++observed; });
+  sim.step();
+  EXPECT_EQ(sim.state().time, allowed);
+  const double target = sim.state().time + allowed / 3.0;
+  sim.step(target);
+  EXPECT_EQ(sim.state().time, target);
+  EXPECT_EQ(sim.state().steps, 2);
+  EXPECT_EQ(observed, 2);
+}
+
 TEST(Simulation, StoppedFlowMovesNothingButAvalanches) {
   ModelParams p = ring();
   p.flow.direction = 0;
