@@ -21,3 +21,11 @@ endforeach()
 # The plotting scripts on short real runs (Debian's python3-matplotlib, -xarray, -netcdf4).
 add_test(NAME plot_scripts
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_scripts.sh $<TARGET_FILE:dunes> ${PROJECT_SOURCE_DIR})
+
+# The installed package: `cmake --install` into a temporary prefix, then a project outside the
+# tree finds it with find_package(dunes) and runs a scene through the BMI (about 20 s).
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/check_install.sh ${CMAKE_COMMAND}
+          ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER} ${CMAKE_GENERATOR} "${CMAKE_BUILD_TYPE}"
+          "${CMAKE_CXX_FLAGS}")
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
