@@ -137,17 +137,19 @@ void BM_FftPair(benchmark::State& st) {
 
 BENCHMARK(BM_ProfileStep)->Arg(1024)->Arg(4096)->Arg(16384)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FftPair)->Arg(1024)->Arg(4096)->Arg(16384)->Unit(benchmark::kMicrosecond);
-// {nx, ny, full}: sliced at 256 x 256 and 1024 x 256, full at 256 x 256 and 512 x 512.
+// {nx, ny, full}: sliced and full at 256 x 256 and 1024 x 256, full also at 512 x 512.
 BENCHMARK(BM_SlicedStep)
     ->Args({256, 256, 0})
     ->Args({1024, 256, 0})
     ->Args({256, 256, 1})
+    ->Args({1024, 256, 1})
     ->Args({512, 512, 1})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FftPairs)
     ->Args({256, 256, 0})
     ->Args({1024, 256, 0})
     ->Args({256, 256, 1})
+    ->Args({1024, 256, 1})
     ->Args({512, 512, 1})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
