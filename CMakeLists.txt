@@ -54,6 +54,7 @@ add_library(dunes_core
   src/model.cpp
   src/initial.cpp
   src/integrators/explicit.cpp
+  src/integrators/adaptive.cpp
   src/simulation.cpp
   src/progress.cpp
   src/fields.cpp
@@ -81,7 +82,8 @@ target_compile_features(dunes_core PUBLIC cxx_std_20) # the public headers use C
 set_target_properties(dunes_core PROPERTIES EXPORT_NAME core) # dunes::core, as in the build tree
 target_link_libraries(dunes_core
   PUBLIC Eigen3::Eigen
-  PRIVATE PkgConfig::FFTW3 netCDF::netcdf tomlplusplus::tomlplusplus)
+  PRIVATE PkgConfig::FFTW3 netCDF::netcdf tomlplusplus::tomlplusplus SUNDIALS::arkode_shared
+          SUNDIALS::nvecserial_shared)
 target_compile_options(dunes_core PRIVATE ${DUNES_WARNINGS})
 
 add_executable(dunes src/cli/main.cpp)

@@ -42,6 +42,9 @@ SimulationSettings simulation_settings(const SceneParams& p) {
   s.control.max_dh = p.time.max_dh_diameters * p.model.grains.diameter;
   s.control.max_dt = p.time.max_dt;
   s.max_steps = p.time.max_steps;
+  s.integrator = p.time.integrator;
+  s.adaptive.relative_tolerance = p.time.relative_tolerance;
+  s.adaptive.absolute_tolerance = p.time.absolute_tolerance;
   return s;
 }
 

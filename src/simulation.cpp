@@ -6,9 +6,19 @@
 
 namespace dunes {
 
+std::unique_ptr<Stepper> make_stepper(const SlicedModel& model, const SimulationSettings& s) {
+  if (s.integrator == Integrator::ssp_rk3)
+    return std::make_unique<ExplicitStepper>(model);
+  AdaptiveSettings adaptive = s.adaptive;
+  adaptive.table = s.integrator == Integrator::heun_euler         ? "ARKODE_HEUN_EULER_2_1_2"
+                   : s.integrator == Integrator::bogacki_shampine ? "ARKODE_BOGACKI_SHAMPINE_4_2_3"
+                                                                  : "ARKODE_DORMAND_PRINCE_7_4_5";
+  return std::make_unique<AdaptiveStepper>(model, adaptive);
+}
+
 Simulation::Simulation(SlicedModel& model, State initial, SimulationSettings settings)
-    : model_(model), state_(std::move(initial)), settings_(settings), stepper_(model),
-      start_(std::chrono::steady_clock::now()) {}
+    : model_(model), state_(std::move(initial)), settings_(settings),
+      stepper_(make_stepper(model, settings)), start_(std::chrono::steady_clock::now()) {}
 
 void Simulation::set_phases(std::vector<Phase> phases) {
   phases_ = std::move(phases);
@@ -51,7 +61,7 @@ void Simulation::step(double target) {
   if (state_.steps >= settings_.max_steps)
     throw NumericalError("the run reached time.max_steps = " + std::to_string(settings_.max_steps) +
                          " at t = " + std::to_string(state_.time) + " s");
-  last_ = stepper_.step(model_, state_, settings_.control, target - state_.time);
+  last_ = stepper_->step(model_, state_, settings_.control, target - state_.time);
   // Times closer than this count as reached (round-off in t + dt).
   if (std::isfinite(target) &&
       std::abs(state_.time - target) <= 1e-12 * std::max(1.0, std::abs(target)))

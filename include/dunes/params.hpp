@@ -14,6 +14,9 @@ enum class Fluid { water, air };
 enum class TransportLaw { mpm, aeolian };
 enum class SaturationScheme { exponential, implicit_upwind };
 enum class FullShearKernel { geometrical, weng };
+// Time integration: the fixed-form SSP-RK3 at a fraction of its stability limit, or an adaptive
+// embedded ERK pair of ARKODE with error control (integrators/adaptive.hpp).
+enum class Integrator { ssp_rk3, heun_euler, bogacki_shampine, dormand_prince };
 enum class InitialShape { flat, heap, gaussian, sinusoid, file, cone, gaussian_hill };
 
 struct GridParams {
@@ -88,6 +91,9 @@ struct TimeParams {
   double max_dh_diameters = 0.5; // cap on the largest height change per step, in d
   double max_dt = 10.0;          // s
   long max_steps = 100000000;
+  Integrator integrator = Integrator::ssp_rk3;
+  double relative_tolerance = 1e-4; // of the adaptive integrators
+  double absolute_tolerance = 1e-6; // m of bed, of the adaptive integrators
 };
 
 struct InitialParams {

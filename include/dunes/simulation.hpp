@@ -7,9 +7,11 @@
 #include <chrono>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
+#include "dunes/integrators/adaptive.hpp"
 #include "dunes/integrators/explicit.hpp"
 #include "dunes/model.hpp"
 
@@ -34,7 +36,12 @@ struct Phase {
 struct SimulationSettings {
   StepControl control;
   long max_steps = 100000000;
+  Integrator integrator = Integrator::ssp_rk3;
+  AdaptiveSettings adaptive; // its table follows `integrator`
 };
+
+// The stepper the settings choose.
+std::unique_ptr<Stepper> make_stepper(const SlicedModel& model, const SimulationSettings& settings);
 
 class Simulation {
 public:
@@ -93,7 +100,7 @@ private:
   SlicedModel& model_;
   State state_;
   SimulationSettings settings_;
-  ExplicitStepper stepper_;
+  std::unique_ptr<Stepper> stepper_;
   StepReport last_;
   std::vector<Phase> phases_;
   std::vector<Scheduled> on_time_, on_wall_;

@@ -283,6 +283,17 @@ std::vector<ParamSpec> build_table() {
     integer("time", "max_steps", "1", 100000000, 100000000, closed(1, 1e15),
             "guard: most time steps of a run", "",
             [](Scene& p) -> long& { return p.time.max_steps; }),
+    choice("time", "integrator", "ssp_rk3|heun_euler|bogacki_shampine|dormand_prince",
+           "ssp_rk3", "ssp_rk3",
+           "time stepping: SSP-RK3 at time.cfl of its stability limit, or an adaptive embedded "
+           "Runge-Kutta pair with error control (orders 2(1), 3(2), 5(4))", "§10.4",
+           [](Scene& p) -> Integrator& { return p.time.integrator; }),
+    real("time", "relative_tolerance", "1", 1e-4, 1e-4, {0.0, 1.0, true, false},
+         "relative error per step of the adaptive integrators", "§10.4",
+         [](Scene& p) -> double& { return p.time.relative_tolerance; }),
+    real("time", "absolute_tolerance", "m", 1e-6, 1e-4, positive(1.0),
+         "absolute bed error per step of the adaptive integrators", "§10.4",
+         [](Scene& p) -> double& { return p.time.absolute_tolerance; }),
     // [initial]
     choice("initial", "shape", "flat|heap|gaussian|sinusoid|file|cone|gaussian_hill", "heap",
            "gaussian",

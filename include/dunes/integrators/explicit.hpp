@@ -40,12 +40,21 @@ struct StepReport {
 double allowed_step(const SlicedModel& model, std::span<const double> dhdt,
                     const StepControl& control);
 
-class ExplicitStepper {
+// A time-stepping scheme: advances `state` by one step of at most `dt_limit` seconds (the
+// caller's next event), keeping h above the floor and counting the sand through the boundaries.
+class Stepper {
+public:
+  virtual ~Stepper() = default;
+  virtual StepReport step(SlicedModel& model, State& state, const StepControl& control,
+                          double dt_limit) = 0;
+};
+
+class ExplicitStepper final : public Stepper {
 public:
   explicit ExplicitStepper(const SlicedModel& model);
 
-  // Advances `state` by one step of at most `dt_limit` seconds (the caller's next event).
-  StepReport step(SlicedModel& model, State& state, const StepControl& control, double dt_limit);
+  StepReport step(SlicedModel& model, State& state, const StepControl& control,
+                  double dt_limit) override;
 
 private:
   // One forward-Euler stage from h_from into h_to with fluxes q (already limited for dt).

@@ -1,0 +1,56 @@
+#pragma once
+// Adaptive explicit Runge-Kutta time stepping with error control, from SUNDIALS ARKODE (ERKStep),
+// beside the fixed-form SSP-RK3 of explicit.hpp. The smooth part, dh/dt = -div q / rho_b
+// (physics.md §5.1) with the shear, bubble and flux of the current bed, is integrated with an
+// embedded pair whose error estimate sets the step; the non-smooth parts are kept out of it:
+//  - the non-erodible floor (§4.4) is an inequality constraint on the cover h - h_ne >= 0
+//    (a step that would break it is retried shorter), and each stage's fluxes are limited to the
+//    sand a forward-Euler step of the current length could take, as in SSP-RK3;
+//  - avalanches (§5.2) are a projection after each accepted step; when they move sand, the
+//    integrator restarts from the projected bed with the step it had reached;
+//  - bubbles (§3) switch on and off inside the right-hand side, like any other stress change.
+// The step never exceeds the linear stability limit or the caps of StepControl, and it lands
+// exactly on the caller's next event.
+#include <string>
+#include <vector>
+
+#include "dunes/integrators/explicit.hpp"
+
+namespace dunes {
+
+struct AdaptiveSettings {
+  double relative_tolerance = 1e-4;
+  double absolute_tolerance = 1e-6;                    // m of bed
+  std::string table = "ARKODE_BOGACKI_SHAMPINE_4_2_3"; // an ARKODE ERK table name
+};
+
+class AdaptiveStepper final : public Stepper {
+public:
+  AdaptiveStepper(const SlicedModel& model, const AdaptiveSettings& settings);
+  ~AdaptiveStepper() override;
+  AdaptiveStepper(const AdaptiveStepper&) = delete;
+  AdaptiveStepper& operator=(const AdaptiveStepper&) = delete;
+
+  StepReport step(SlicedModel& model, State& state, const StepControl& control,
+                  double dt_limit) override;
+
+  // Callbacks of the integrator (C interface); not for other callers.
+  int right_hand_side(const double* cover, double* rate);
+  double stability_limit() const;
+
+private:
+  void start(const State& state);
+  AdaptiveSettings settings_;
+  SlicedModel* model_ = nullptr;         // during step()
+  const StepControl* control_ = nullptr; // during step()
+  void* context_ = nullptr;              // SUNContext
+  void* y_ = nullptr;                    // N_Vector: cover (m) of every cell, then sand in, out
+  void* constraints_ = nullptr;          // N_Vector
+  void* memory_ = nullptr;               // ERKStep memory
+  bool started_ = false;
+  double restart_step_ = 0.0; // the step reached before a projection restarted the integrator
+  long evaluations_ = 0;
+  std::vector<double> h_, q_, dhdt_;
+};
+
+} // namespace dunes
