@@ -85,6 +85,7 @@ target_compile_options(dunes PRIVATE ${DUNES_WARNINGS})
 if(DUNES_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(validation)
 endif()
 
 if(DUNES_BUILD_BENCH)

@@ -1,0 +1,208 @@
+"""The flume validation's shared pieces: the cases a to i, running one through the dunes CLI, and
+reading what a run predicts from its output (phase attributes and series).
+
+Used by run_flume.py (one resolution, a table), run_all (the campaign and REPORT.md) and
+ci_subset.py (the CI-sized check). Every number is read from the outputs; nothing is computed
+twice in different ways except t_c, which is recomputed here on purpose as an independent check
+of the model's function (physics.md §8.1).
+"""
+import concurrent.futures as futures
+import csv
+import math
+import os
+import subprocess
+import time
+
+import netCDF4
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DEFAULT_DUNES = os.path.join(ROOT, "build", "release", "dunes")
+HEAP_CASES = "abcdef"
+REVERSAL_OF = {"g": "a", "h": "b", "i": "c"}  # g, h, i reverse the dune developed by a, b, c
+GRAVITY = 9.81  # m s-2, as in the model's t_c
+# The flume of physics.md §8.2: glass beads in water, and the study's threshold for t_c.
+DENSITY_RATIO = 2.5
+DIAMETER = 1.15e-3  # m
+U_THRESHOLD_TC = 0.007  # m/s
+NOMINAL_DUNE_LENGTH = 0.5  # m, only to space the output records (about 50 per t_c)
+
+
+def time_scale_tc(L_eq, density_ratio, diameter, u_star, u_threshold):
+    """t_c (s) of physics.md §8.1 from the developed length L_eq (m)."""
+    excess = u_star**2 - u_threshold**2
+    if excess <= 0:
+        return math.inf
+    return L_eq * density_ratio * (density_ratio - 1) * GRAVITY * diameter / excess**1.5
+
+
+def flume_tc(L_eq, u_star):
+    """t_c (s) in the flume for a developed length L_eq (m) at u* (m/s)."""
+    return time_scale_tc(L_eq, DENSITY_RATIO, DIAMETER, u_star, U_THRESHOLD_TC)
+
+
+def study_cases():
+    """validation/data/flume_cases.csv: case -> row (numbers as floats, blank as NaN)."""
+    path = os.path.join(ROOT, "validation", "data", "flume_cases.csv")
+    with open(path) as f:
+        rows = csv.DictReader(line for line in f if not line.startswith("#"))
+        return {r["case"]: {k: _number(v) for k, v in r.items()} for r in rows}
+
+
+def _number(text):
+    if text == "":
+        return math.nan
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def output_every(u_star):
+    """Output interval (s): about 50 records per t_c of a nominal 0.5 m dune at this u*. Records
+    only sample the run for the figures; the plateau diagnostics have their own interval."""
+    return flume_tc(NOMINAL_DUNE_LENGTH, u_star) / 50.0
+
+
+def run_case(case, nx, out_dir, dunes=DEFAULT_DUNES):
+    """Runs configs/flume/case_X.toml at nx cells into out_dir/case_X.nc; returns the path and
+    the wall time (s).
+    A reversal case (g, h, i) starts from out_dir/case_{a,b,c}.nc, which must exist."""
+    out = os.path.join(out_dir, f"case_{case}.nc")
+    u_star = study_cases()[case]["ustar_m_s"]
+    cmd = [dunes, "run", os.path.join(ROOT, "configs", "flume", f"case_{case}.toml"), "-q",
+           "--overwrite", "-o", out, "--set", f"grid.nx={nx}",
+           "--set", f"output.every={output_every(u_star):.6g}"]
+    if case in REVERSAL_OF:
+        source = os.path.abspath(os.path.join(out_dir, f"case_{REVERSAL_OF[case]}.nc"))
+        cmd += ["--set", f'initial.file="{source}"']
+    start = time.monotonic()
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"case {case} at nx={nx}: {done.stderr.strip()}")
+    return out, time.monotonic() - start
+
+
+def run_campaign(cases, nx, out_dir, jobs=1, dunes=DEFAULT_DUNES):
+    """Runs the cases at nx cells (heaps first: g, h, i read what a, b, c wrote); case -> row."""
+    os.makedirs(out_dir, exist_ok=True)
+    rows = {}
+    heaps = [c for c in cases if c not in REVERSAL_OF]
+    reversals = [c for c in cases if c in REVERSAL_OF]
+    with futures.ThreadPoolExecutor(jobs) as pool:
+        for batch in (heaps, reversals):
+            for case, (path, wall) in zip(batch, pool.map(
+                    lambda c: run_case(c, nx, out_dir, dunes), batch)):
+                # read in the main thread: HDF5 reports harmless lookups on other threads
+                rows[case] = summarise(case, path, nx)
+                rows[case]["wall_s"] = wall
+    return dict(sorted(rows.items()))
+
+
+def attribute(ds, name):
+    return float(ds.getncattr(name)) if name in ds.ncattrs() else math.nan
+
+
+def moving_phases(ds):
+    """Indices (from 1) of the phases with flow: development, then reversal."""
+    return [k for k in range(1, 20) if f"phase{k}_direction" in ds.ncattrs()
+            and attribute(ds, f"phase{k}_direction") != 0]
+
+
+def phase_sand_change(ds, k):
+    """Relative change of the sand volume over phase k (negative: sand lost)."""
+    phase = np.asarray(ds["phase"][:])
+    volume = np.asarray(ds["sand_volume"][:])
+    inside = np.flatnonzero(phase == k)
+    before = np.flatnonzero(phase < k)
+    start = volume[before[-1]] if before.size else volume[0]
+    return float((volume[inside[-1]] - start) / start)
+
+
+def phase_end_value(ds, k, name):
+    """The series `name` at the last record of phase k (the developed state)."""
+    phase = np.asarray(ds["phase"][:])
+    return float(np.asarray(ds[name][:])[np.flatnonzero(phase == k)[-1]])
+
+
+def migration(ds, k):
+    """Crest speed (mm/s, along the phase's flow) and turnover time L/c over t_c, developed."""
+    speed = phase_end_value(ds, k, "migration_speed") * attribute(ds, f"phase{k}_direction")
+    return {"speed_mm_s": 1000 * speed,
+            "turnover_over_tc": phase_end_value(ds, k, "turnover_time") /
+            attribute(ds, f"phase{k}_t_c")}
+
+
+def mass_error(ds):
+    """|V - V0 - in + out| / V0 over the whole run, from the sand-volume series."""
+    v, sand_in, sand_out = (np.asarray(ds[n][:]) for n in ("sand_volume", "sand_in", "sand_out"))
+    return float(abs(v[-1] - v[0] - sand_in[-1] + sand_out[-1]) / v[0])
+
+
+def summarise(case, path, nx):
+    """One row of what a run predicts, from its phase attributes (phase{k}_...) and series."""
+    with netCDF4.Dataset(path) as ds:
+        p = lambda k, name: attribute(ds, f"phase{k}_{name}")
+        moving = moving_phases(ds)
+        dev = moving[0]
+        row = {"case": case, "nx": nx, "mass_error": mass_error(ds), "u_star": p(dev, "u_star")}
+        tc_check = time_scale_tc(p(dev, "L_eq"), attribute(ds, "param:grains.density") /
+                                 attribute(ds, "param:flow.density"),
+                                 attribute(ds, "param:grains.diameter"), p(dev, "u_star"),
+                                 attribute(ds, "param:flow.u_threshold_tc"))
+        row["t_c_recomputed_rel_diff"] = tc_check / p(dev, "t_c") - 1
+        if case in REVERSAL_OF:  # a reversal alone: what it starts from is the developed dune
+            row.update({"start_Z_mm": 1000 * float(ds["crest_height"][0]),
+                        "start_L_mm": 1000 * float(ds["dune_length"][0]),
+                        "T_rev_over_tc": p(dev, "development_time") / p(dev, "t_c"),
+                        "T_rev_s": p(dev, "development_time"), "t_c_rev_s": p(dev, "t_c"),
+                        "L_eq_rev_mm": 1000 * p(dev, "L_eq"),
+                        "static_rev_never_eroded": p(dev, "static_fraction_never_eroded"),
+                        "static_rev_overlap": p(dev, "static_fraction_overlap"),
+                        "sand_change_rev": phase_sand_change(ds, dev)})
+            row.update({f"rev_{k}": v for k, v in migration(ds, dev).items()})
+            row["start_Z_over_L"] = row["start_Z_mm"] / row["start_L_mm"]
+            return row
+        row.update({"T_dev_over_tc": p(dev, "development_time") / p(dev, "t_c"),
+                    "T_dev_s": p(dev, "development_time"), "t_c_s": p(dev, "t_c"),
+                    "L_eq_mm": 1000 * p(dev, "L_eq"), "Z_mm": 1000 * p(dev, "Z"),
+                    "Z_over_L": p(dev, "Z_over_L"), "Lstoss_over_L": p(dev, "Lstoss_over_L"),
+                    "static_dev_never_eroded": p(dev, "static_fraction_never_eroded"),
+                    "static_dev_overlap": p(dev, "static_fraction_overlap"),
+                    "sand_change_dev": phase_sand_change(ds, dev)})
+        row.update({f"dev_{k}": v for k, v in migration(ds, dev).items()})
+        if len(moving) > 1:
+            rev = moving[1]
+            row.update({"T_rev_over_tc": p(rev, "development_time") / p(rev, "t_c"),
+                        "T_rev_s": p(rev, "development_time"), "t_c_rev_s": p(rev, "t_c"),
+                        "T_rev_over_T_dev": p(rev, "development_time") /
+                        p(dev, "development_time"),
+                        "static_rev_never_eroded": p(rev, "static_fraction_never_eroded"),
+                        "static_rev_overlap": p(rev, "static_fraction_overlap"),
+                        "sand_change_rev": phase_sand_change(ds, rev)})
+            row.update({f"rev_{k}": v for k, v in migration(ds, rev).items()})
+        return row
+
+
+def write_table(rows, path):
+    """rows (case -> dict) as CSV, the union of the rows' keys as columns."""
+    fields = []
+    for row in rows.values():
+        fields += [k for k in row if k not in fields]
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        for case in sorted(rows):
+            w.writerow(rows[case])
+
+
+def read_table(path):
+    """A table written by write_table: case -> row (numbers as floats, blank as NaN)."""
+    with open(path) as f:
+        return {r["case"]: {k: _number(v) for k, v in r.items()} for r in csv.DictReader(f)}
+
+
+def coefficient_of_variation(values):
+    """Sample standard deviation over the mean (ddof = 1)."""
+    v = np.asarray([x for x in values if math.isfinite(x)], dtype=float)
+    return float(np.std(v, ddof=1) / np.mean(v))
