@@ -80,7 +80,7 @@ def regression_checks(rows, reference):
         for key, t_c_key in [("T_dev_over_tc", "t_c_s"), ("T_rev_over_tc", "t_c_rev_s")]:
             ref = reference.get(case, {}).get(key, math.nan)
             if math.isfinite(row.get(key, math.nan)) and math.isfinite(ref):
-                out.append(check_max(f"{case} |{key.replace('_over_', '/')} - reference|",
+                out.append(check_max(f"{case} |{key.replace('_over_tc', '/t_c')} - reference|",
                                      abs(row[key] - ref), regression_tolerance(ref, row[t_c_key])))
     return out
 

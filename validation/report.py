@@ -77,7 +77,9 @@ def label(key):
 
 def fmt(v, digits=3):
     if isinstance(v, str):
-        return v
+        return v.replace("|", "\\|")  # a literal bar inside a Markdown table cell
+    if isinstance(v, int):
+        return str(v)
     if v is None or not math.isfinite(v):
         return "–"
     if v != 0 and (abs(v) < 1e-3 or abs(v) >= 1e5):
@@ -86,7 +88,7 @@ def fmt(v, digits=3):
 
 
 def table(headers, rows):
-    lines = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+    lines = ["| " + " | ".join(fmt(h) for h in headers) + " |", "|" + "---|" * len(headers)]
     lines += ["| " + " | ".join(fmt(v) for v in r) + " |" for r in rows]
     return "\n".join(lines) + "\n"
 
@@ -124,6 +126,8 @@ def figure_collapse(runs, time_key, xlabel, name):
             if len(phases) <= k:
                 continue
             s = phases[k]
+            if time_key == "t":  # log axis: start at the first record after t = 0
+                s = {n: (v[1:] if isinstance(v, np.ndarray) else v) for n, v in s.items()}
             style = "-" if case in "abc" else "--"
             for col, (key, ylabel) in enumerate(keys):
                 ax = axes[row, col]
@@ -332,18 +336,21 @@ def section_convergence(all_rows):
             f"Every number at each resolution (dx = 6 m / nx); the reference is nx = "
             f"{REFERENCE_NX} (dx = {6000 / REFERENCE_NX:.2f} mm = L_sat/8.6). Per quantity: the "
             "largest relative change over the heap cases a-f between a resolution and the "
-            "reference.\n"]
+            "reference, relative and (for the fractions, some of which are small) absolute.\n"]
     ref = all_rows.get(REFERENCE_NX, {})
     others = [nx for nx in all_rows if nx != REFERENCE_NX]
     rows = []
     for key in CONVERGED:
         line = [label(key)]
         for nx in others:
-            diffs = [abs(rel(all_rows[nx][c][key], ref[c][key])) for c in "abcdef"
+            pairs = [(all_rows[nx][c][key], ref[c][key]) for c in "abcdef"
                      if c in ref and c in all_rows[nx] and key in all_rows[nx][c]]
-            line.append(max(diffs) if diffs else math.nan)
+            line.append(max((abs(rel(a, b)) for a, b in pairs), default=math.nan))
+            line.append(max((abs(a - b) for a, b in pairs), default=math.nan)
+                        if key.startswith("static") else math.nan)
         rows.append(line)
-    text.append(table(["quantity"] + [f"max |rel. change| nx {nx}" for nx in others], rows))
+    headers = [f"{kind} nx {nx}" for nx in others for kind in ("max rel. change", "max change")]
+    text.append(table(["quantity"] + headers, rows))
     text.append("T_dev/t_c and T_rev/t_c of each case at each resolution:\n")
     rows = []
     for c in "abcdefghi":
@@ -353,7 +360,7 @@ def section_convergence(all_rows):
                             [all_rows[nx].get(c, {}).get(key, math.nan) for nx in all_rows])
     text.append(table(["case", "quantity"] + [f"nx {nx}" for nx in all_rows], rows))
     cost = [[nx, sum(r["wall_s"] for r in rows.values())] for nx, rows in all_rows.items()]
-    text.append("Wall time of the nine runs (one core, s):\n")
+    text.append("Wall time of the nine runs, one at a time on a shared machine (s):\n")
     text.append(table(["nx", "wall (s)"], cost))
     text.append("![convergence](figures/convergence.png)\n")
     return "\n".join(text)
@@ -387,8 +394,8 @@ def section_barchan():
     paths = [os.path.join(BARCHAN_DIR, f"{n}.nc") for n in ("barchan_3d", "barchan_2d")]
     if not all(os.path.exists(p) for p in paths):
         text.append("**Pending.** The barchan scene (configs/barchan/aeolian_gaussian_hill.toml) "
-                    "takes hours on one core with the present code, more than this campaign "
-                    "affords; `validation/run_all --barchan` runs it and its 2D counterpart "
+                    "takes hours on one core with the present code (about 4 h, scaled from a trial "
+                    "at 64 x 8 cells), more than this campaign affords; `validation/run_all --barchan` runs it and its 2D counterpart "
                     "(configs/aeolian/gaussian_hill.toml) into out/barchan/, and this section "
                     "then tabulates their phase attributes. No horn-length plateau, central-slice "
                     "number or barchan sand loss is reported until then.\n")
@@ -442,7 +449,8 @@ def main(resolutions):
         section_tc(ref, study), section_times(ref),
         "## 3. The scaling collapse\n\nZ/L, L_stoss/L and the crest displacement X/L_eq of cases "
         "a-f against t/t_c (top: development from the heap; bottom: reversal), and the same "
-        "against time in seconds.\n\n![collapse t/t_c](figures/collapse_t_over_tc.png)\n\n"
+        "against time in seconds (log axis, from the first record). Records every t_c/50 of a "
+        "0.5 m dune at the case's u*, joined by straight lines; T is from the 0.1 s diagnostics.\n\n![collapse t/t_c](figures/collapse_t_over_tc.png)\n\n"
         "![collapse seconds](figures/collapse_seconds.png)\n",
         section_developed(ref, study), section_static_and_mass(ref),
         section_convergence(all_rows), section_ci(all_rows), section_barchan()]
