@@ -286,6 +286,15 @@ def section_times(ref):
     return "\n".join(text)
 
 
+COLLAPSE_SECTION = (
+    "## 3. The scaling collapse\n\nZ/L, L_stoss/L and the crest displacement X/L_eq of cases "
+    "a-f against t/t_c (top: development from the heap; bottom: reversal), and the same against "
+    "time in seconds (log axis, from the first record). Records every t_c/50 of a 0.5 m dune at "
+    "the case's u*, joined by straight lines; T is from the 0.1 s diagnostics.\n\n"
+    "![collapse t/t_c](figures/collapse_t_over_tc.png)\n\n"
+    "![collapse seconds](figures/collapse_seconds.png)\n")
+
+
 def section_developed(ref, study):
     text = ["## 4. Developed dunes against the measured g, h, i\n",
             "The dunes developed from heaps a, b, c (phase 1) against the developed dunes "
@@ -394,8 +403,9 @@ def section_barchan():
     paths = [os.path.join(BARCHAN_DIR, f"{n}.nc") for n in ("barchan_3d", "barchan_2d")]
     if not all(os.path.exists(p) for p in paths):
         text.append("**Pending.** The barchan scene (configs/barchan/aeolian_gaussian_hill.toml) "
-                    "takes hours on one core with the present code (about 4 h, scaled from a trial "
-                    "at 64 x 8 cells), more than this campaign affords; `validation/run_all --barchan` runs it and its 2D counterpart "
+                    "takes hours on one core with the present code (about 4 h, scaled from a "
+                    "trial at 64 x 8 cells), more than this campaign affords; "
+                    "`validation/run_all --barchan` runs it and its 2D counterpart "
                     "(configs/aeolian/gaussian_hill.toml) into out/barchan/, and this section "
                     "then tabulates their phase attributes. No horn-length plateau, central-slice "
                     "number or barchan sand loss is reported until then.\n")
@@ -447,11 +457,7 @@ def main(resolutions):
         "A, B and slope_mu calibrated on the developed g, h, i only):\n",
         table(["parameter", "value"], [[k, v] for k, v in sorted(params.items())]),
         section_tc(ref, study), section_times(ref),
-        "## 3. The scaling collapse\n\nZ/L, L_stoss/L and the crest displacement X/L_eq of cases "
-        "a-f against t/t_c (top: development from the heap; bottom: reversal), and the same "
-        "against time in seconds (log axis, from the first record). Records every t_c/50 of a "
-        "0.5 m dune at the case's u*, joined by straight lines; T is from the 0.1 s diagnostics.\n\n![collapse t/t_c](figures/collapse_t_over_tc.png)\n\n"
-        "![collapse seconds](figures/collapse_seconds.png)\n",
+        COLLAPSE_SECTION,
         section_developed(ref, study), section_static_and_mass(ref),
         section_convergence(all_rows), section_ci(all_rows), section_barchan()]
     with open(os.path.join(VALIDATION, "REPORT.md"), "w") as f:
