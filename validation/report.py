@@ -182,7 +182,8 @@ def figure_static(ref):
                label=label)
     ax.set_xticks(np.arange(len(cases)), cases)
     ax.set_ylabel("static fraction")
-    ax.legend(fontsize=8)
+    ax.set_ylim(0, 1.1)
+    ax.legend(fontsize=8, ncol=4, loc="upper center")
     fig.tight_layout()
     fig.savefig(os.path.join(FIGURES, "static_fractions.png"), dpi=110)
     plt.close(fig)
@@ -222,6 +223,36 @@ def code_versions(ref_nx):
     scripts = subprocess.run(["git", "describe", "--always", "--dirty", "--abbrev=12"],
                              cwd=flume.ROOT, capture_output=True, text=True).stdout.strip()
     return model, scripts, params
+
+
+def summary(all_rows, study):
+    """The main findings in a few lines, every number from the tables below."""
+    ref = all_rows[REFERENCE_NX]
+    heaps = [c for c in "abcdef" if c in ref]
+    dev = [ref[c]["T_dev_over_tc"] for c in heaps]
+    rev = [ref[c]["T_rev_over_tc"] for c in heaps]
+    ratio = [ref[c]["T_rev_over_T_dev"] for c in heaps]
+    residuals = [pct(ref[flume.REVERSAL_OF[c]][k], study[c][m]) for c in "ghi"
+                 for k, m in (("Z_mm", "Z_mm"), ("L_eq_mm", "L_mm"))
+                 if flume.REVERSAL_OF[c] in ref]
+    mass = max(r["mass_error"] for rows in all_rows.values() for r in rows.values())
+    T = {c: ref[c]["T_dev_over_tc"] for c in heaps}
+    by_u = (T["a"] + T["d"]) / (T["c"] + T["f"])
+    mass_effect = np.mean([pct(T[light], T[heavy]) for heavy, light in ("ad", "be", "cf")])
+    return ("## Summary\n\n"
+            f"- T_dev/t_c = {min(dev):.3f} to {max(dev):.3f} over a-f (CV "
+            f"{flume.coefficient_of_variation(dev):.2f}), T_rev/t_c = {min(rev):.3f} to "
+            f"{max(rev):.3f} (CV {flume.coefficient_of_variation(rev):.2f}), against a CV of "
+            f"{flume.coefficient_of_variation([ref[c]['T_dev_s'] for c in heaps]):.2f} of T_dev "
+            f"in seconds (§2). T_dev/t_c at u* = 0.050 m/s is {by_u:.1f} times that at 0.103 m/s, and "
+            f"the 1 kg heaps' is {mass_effect:+.0f} % from the 2 kg heaps' at the same u*.\n"
+            f"- T_rev/T_dev = {min(ratio):.2f} to {max(ratio):.2f} (mean "
+            f"{np.mean(ratio):.2f}).\n"
+            f"- Developed Z and L of a, b, c against the measured g, h, i: residuals "
+            f"{min(residuals):.1f} % to {max(residuals):+.1f} % (§4; A, B and slope_mu were "
+            "calibrated on these dunes).\n"
+            f"- The largest mass error of any run is {mass:.1e} (§5).\n"
+            "- The barchan section is pending (§8).\n")
 
 
 def section_tc(ref, study):
@@ -450,6 +481,7 @@ def main(resolutions):
         f"{datetime.date.today().isoformat()}; regenerate it, do not edit it. Model: {model}. "
         f"Validation scripts: {scripts}. Reference resolution nx = {REFERENCE_NX}; "
         f"resolutions run: {', '.join(str(n) for n in all_rows)}.\n",
+        summary(all_rows, study),
         "The nine flume cases of the reference study (Assis, Franklin & Vriend; "
         "validation/data/flume_cases.csv) run as configs/flume/case_{a..i}.toml: a-f heap -> "
         "steady -> 5 s stopped -> reversed -> steady; g, h, i the reversal of the dunes "
