@@ -244,15 +244,15 @@ def summary(all_rows, study):
             f"{flume.coefficient_of_variation(dev):.2f}), T_rev/t_c = {min(rev):.3f} to "
             f"{max(rev):.3f} (CV {flume.coefficient_of_variation(rev):.2f}), against a CV of "
             f"{flume.coefficient_of_variation([ref[c]['T_dev_s'] for c in heaps]):.2f} of T_dev "
-            f"in seconds (§2). T_dev/t_c at u* = 0.050 m/s is {by_u:.1f} times that at 0.103 m/s, and "
-            f"the 1 kg heaps' is {mass_effect:+.0f} % from the 2 kg heaps' at the same u*.\n"
+            f"in seconds (§2). T_dev/t_c at u* = 0.050 m/s is {by_u:.1f} times that at "
+            f"0.103 m/s, and the 1 kg heaps' is {mass_effect:+.0f} % from the 2 kg heaps' at the same u*.\n"
             f"- T_rev/T_dev = {min(ratio):.2f} to {max(ratio):.2f} (mean "
             f"{np.mean(ratio):.2f}).\n"
             f"- Developed Z and L of a, b, c against the measured g, h, i: residuals "
             f"{min(residuals):.1f} % to {max(residuals):+.1f} % (§4; A, B and slope_mu were "
             "calibrated on these dunes).\n"
             f"- The largest mass error of any run is {mass:.1e} (§5).\n"
-            "- The barchan section is pending (§8).\n")
+            + ("" if barchan_done() else "- The barchan section is pending (§8).\n"))
 
 
 def section_tc(ref, study):
@@ -429,10 +429,18 @@ def section_ci(all_rows):
     return "\n".join(text)
 
 
+def barchan_paths():
+    return [os.path.join(BARCHAN_DIR, f"{n}.nc") for n in ("barchan_3d", "barchan_2d")]
+
+
+def barchan_done():
+    return all(os.path.exists(p) for p in barchan_paths())
+
+
 def section_barchan():
     text = ["## 8. Barchan (sliced 3D) and its 2D counterpart\n"]
-    paths = [os.path.join(BARCHAN_DIR, f"{n}.nc") for n in ("barchan_3d", "barchan_2d")]
-    if not all(os.path.exists(p) for p in paths):
+    paths = barchan_paths()
+    if not barchan_done():
         text.append("**Pending.** The barchan scene (configs/barchan/aeolian_gaussian_hill.toml) "
                     "takes hours on one core with the present code (about 4 h, scaled from a "
                     "trial at 64 x 8 cells), more than this campaign affords; "
