@@ -113,6 +113,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dunesConfig.cmake
 if(DUNES_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(validation)
 endif()
 
 if(DUNES_BUILD_BENCH)
