@@ -64,15 +64,17 @@ def output_every(u_star):
     return flume_tc(NOMINAL_DUNE_LENGTH, u_star) / 50.0
 
 
-def run_case(case, nx, out_dir, dunes=DEFAULT_DUNES):
-    """Runs configs/flume/case_X.toml at nx cells into out_dir/case_X.nc; returns the path and
-    the wall time (s).
+def run_case(case, nx, out_dir, dunes=DEFAULT_DUNES, settings=(), name=None):
+    """Runs configs/flume/case_X.toml at nx cells into out_dir/case_X.nc (or out_dir/NAME.nc)
+    with further `--set` overrides `settings`; returns the path and the wall time (s).
     A reversal case (g, h, i) starts from out_dir/case_{a,b,c}.nc, which must exist."""
-    out = os.path.join(out_dir, f"case_{case}.nc")
+    out = os.path.join(out_dir, f"{name or 'case_' + case}.nc")
     u_star = study_cases()[case]["ustar_m_s"]
     cmd = [dunes, "run", os.path.join(ROOT, "configs", "flume", f"case_{case}.toml"), "-q",
            "--overwrite", "-o", out, "--set", f"grid.nx={nx}",
            "--set", f"output.every={output_every(u_star):.6g}"]
+    for setting in settings:
+        cmd += ["--set", setting]
     if case in REVERSAL_OF:
         source = os.path.abspath(os.path.join(out_dir, f"case_{REVERSAL_OF[case]}.nc"))
         cmd += ["--set", f'initial.file="{source}"']

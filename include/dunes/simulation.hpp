@@ -17,12 +17,6 @@
 
 namespace dunes {
 
-// The state stopped being finite, or a step collapsed. The message says where and when.
-class NumericalError : public std::runtime_error {
-public:
-  using std::runtime_error::runtime_error;
-};
-
 class Simulation;
 
 struct Phase {

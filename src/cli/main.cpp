@@ -206,5 +206,8 @@ int main(int argc, char** argv) {
   } catch (const dunes::NumericalError& e) {
     std::fprintf(stderr, "dunes: the run failed: %s\n", e.what());
     return exit_run_failed;
+  } catch (const std::exception& e) { // anything else is a failure of the run, never a crash
+    std::fprintf(stderr, "dunes: the run failed: %s\n", e.what());
+    return exit_run_failed;
   }
 }

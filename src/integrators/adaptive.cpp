@@ -29,13 +29,14 @@ int stability_callback(N_Vector, sunrealtype, sunrealtype* limit, void* self) {
 
 void check(int flag, const char* what) {
   if (flag < 0)
-    throw std::runtime_error(std::string("the adaptive integrator failed in ") + what +
-                             " (ARKODE flag " + std::to_string(flag) + ")");
+    throw NumericalError(std::string("the adaptive integrator failed in ") + what +
+                         " (ARKODE flag " + std::to_string(flag) + ")");
 }
 } // namespace
 
 AdaptiveStepper::AdaptiveStepper(const SlicedModel& model, const AdaptiveSettings& settings)
-    : settings_(settings), h_(model.cells()), q_(model.flux_size()), dhdt_(model.cells()) {
+    : settings_(settings), margin_(1e-6 * settings.absolute_tolerance), h_(model.cells()),
+      q_(model.flux_size()), dhdt_(model.cells()) {
   if (!(settings.relative_tolerance > 0.0) || !(settings.absolute_tolerance > 0.0))
     throw std::invalid_argument("AdaptiveStepper: tolerances must be positive");
   SUNContext ctx = nullptr;
@@ -57,11 +58,12 @@ AdaptiveStepper::~AdaptiveStepper() {
 int AdaptiveStepper::right_hand_side(const double* cover, double* rate) {
   const auto floor = model_->floor();
   for (std::size_t i = 0; i < h_.size(); ++i)
-    h_[i] = cover[i] + floor[i];
-  // Each stage's fluxes may take at most what a forward-Euler step of the current length could.
+    h_[i] = cover[i] - margin_ + floor[i];
+  // Each stage's fluxes may take at most what a forward-Euler step of the current length could
+  // (before ARKODE has a step, of the step the explicit scheme would take).
   sunrealtype current = 0.0;
   ERKStepGetCurrentStep(memory_, &current);
-  model_->face_fluxes(h_, current, q_);
+  model_->face_fluxes(h_, current > 0.0 ? current : first_step_, q_);
   model_->tendency(q_, dhdt_);
   std::copy(dhdt_.begin(), dhdt_.end(), rate);
   const BoundaryExchange b = model_->boundary_exchange(q_);
@@ -86,7 +88,7 @@ void AdaptiveStepper::start(const State& s) {
   double* c = N_VGetArrayPointer(vec(constraints_));
   double* a = N_VGetArrayPointer(tolerances);
   for (std::size_t i = 0; i < n; ++i) {
-    c[i] = 1.0; // cover >= 0 (§4.4)
+    c[i] = 1.0; // cover + margin >= 0 (§4.4)
     a[i] = settings_.absolute_tolerance;
   }
   for (std::size_t i = n; i < n + 2; ++i) { // the sand counters are not error-controlled
@@ -96,9 +98,13 @@ void AdaptiveStepper::start(const State& s) {
   double* y = N_VGetArrayPointer(vec(y_));
   const auto floor = model_->floor();
   for (std::size_t i = 0; i < n; ++i)
-    y[i] = s.h[i] - floor[i];
+    y[i] = s.h[i] - floor[i] + margin_;
   y[n] = s.sand_in;
   y[n + 1] = s.sand_out;
+  // The first step: what the explicit scheme would take from here, a tenth of it to begin with.
+  model_->face_fluxes(s.h, 0.0, q_);
+  model_->tendency(q_, dhdt_);
+  first_step_ = allowed_step(*model_, dhdt_, *control_);
   memory_ = ERKStepCreate(rhs_callback, s.time, vec(y_), ctx);
   if (!memory_)
     throw std::runtime_error("the adaptive integrator could not be created");
@@ -111,6 +117,7 @@ void AdaptiveStepper::start(const State& s) {
   check(ERKStepSetConstraints(memory_, vec(constraints_)), "ERKStepSetConstraints");
   check(ERKStepSetStabilityFn(memory_, stability_callback, this), "ERKStepSetStabilityFn");
   check(ERKStepSetMaxNumSteps(memory_, std::numeric_limits<long>::max()), "ERKStepSetMaxNumSteps");
+  check(ERKStepSetInitStep(memory_, 0.1 * first_step_), "ERKStepSetInitStep");
   started_ = true;
 }
 
@@ -129,10 +136,10 @@ StepReport AdaptiveStepper::step(SlicedModel& model, State& s, const StepControl
   const auto floor = model.floor();
   bool changed = now != s.time || y[n] != s.sand_in || y[n + 1] != s.sand_out;
   for (std::size_t i = 0; i < n && !changed; ++i)
-    changed = y[i] + floor[i] != s.h[i];
+    changed = y[i] - margin_ + floor[i] != s.h[i];
   if (changed) {
     for (std::size_t i = 0; i < n; ++i)
-      y[i] = s.h[i] - floor[i];
+      y[i] = s.h[i] - floor[i] + margin_;
     y[n] = s.sand_in;
     y[n + 1] = s.sand_out;
     check(ERKStepReset(memory_, s.time, vec(y_)), "ERKStepReset");
@@ -151,7 +158,7 @@ StepReport AdaptiveStepper::step(SlicedModel& model, State& s, const StepControl
   r.dt = reached - s.time;
   r.dt_stability = model.stable_step(c.cfl);
   for (std::size_t i = 0; i < n; ++i)
-    s.h[i] = y[i] + floor[i];
+    s.h[i] = y[i] - margin_ + floor[i];
   s.sand_in = y[n];
   s.sand_out = y[n + 1];
   s.time = reached;

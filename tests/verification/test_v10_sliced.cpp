@@ -193,7 +193,11 @@ TEST_P(FullShear, UniformBedHasNoTransverseFluxAndAConeStaysSymmetric) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothKernels, FullShear,
-                         testing::Values(FullShearKernel::geometrical, FullShearKernel::weng));
+                         testing::Values(FullShearKernel::geometrical, FullShearKernel::weng),
+                         [](const testing::TestParamInfo<FullShearKernel>& param_info) {
+                           return param_info.param == FullShearKernel::weng ? "Weng"
+                                                                            : "Geometrical";
+                         });
 
 TEST(FullShearReversal, ReversedFlowIsTheMirroredRun) {
   const std::size_t nx = 64, ny = 16;

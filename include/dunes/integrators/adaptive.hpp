@@ -3,9 +3,12 @@
 // beside the fixed-form SSP-RK3 of explicit.hpp. The smooth part, dh/dt = -div q / rho_b
 // (physics.md §5.1) with the shear, bubble and flux of the current bed, is integrated with an
 // embedded pair whose error estimate sets the step; the non-smooth parts are kept out of it:
-//  - the non-erodible floor (§4.4) is an inequality constraint on the cover h - h_ne >= 0
+//  - the non-erodible floor (§4.4) is an inequality constraint on the cover, h - h_ne >= -m
 //    (a step that would break it is retried shorter), and each stage's fluxes are limited to the
-//    sand a forward-Euler step of the current length could take, as in SSP-RK3;
+//    sand a forward-Euler step of the current length could take, as in SSP-RK3. The margin m,
+//    a millionth of the absolute tolerance, only absorbs round-off: a bare cell whose limited
+//    outflow equals its inflow may be left 1e-20 m "below" the floor, which no shorter step
+//    would cure;
 //  - avalanches (§5.2) are a projection after each accepted step; when they move sand, the
 //    integrator restarts from the projected bed with the step it had reached;
 //  - bubbles (§3) switch on and off inside the right-hand side, like any other stress change.
@@ -41,6 +44,7 @@ public:
 private:
   void start(const State& state);
   AdaptiveSettings settings_;
+  double margin_;                        // m, see above
   SlicedModel* model_ = nullptr;         // during step()
   const StepControl* control_ = nullptr; // during step()
   void* context_ = nullptr;              // SUNContext
@@ -49,6 +53,7 @@ private:
   void* memory_ = nullptr;               // ERKStep memory
   bool started_ = false;
   double restart_step_ = 0.0; // the step reached before a projection restarted the integrator
+  double first_step_ = 0.0;   // the explicit scheme's step at the start (s)
   long evaluations_ = 0;
   std::vector<double> h_, q_, dhdt_;
 };

@@ -5,11 +5,19 @@
 // h >= h_ne and conserves sand exactly; avalanches are a projection after the step.
 #include <cstddef>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "dunes/model.hpp"
 
 namespace dunes {
+
+// The state stopped being finite, a step collapsed or an integrator gave up. The message says
+// where and when.
+class NumericalError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
 
 // The evolving state. Everything a restart needs to continue exactly.
 struct State {
