@@ -6,39 +6,23 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
+
+#include "cli_runner.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string output; // stdout and stderr
-};
-
-Result run(const std::string& args) {
-  const std::string command = std::string(DUNES_CLI) + " " + args + " 2>&1";
-  Result r{0, ""};
-  FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe))
-    r.output += buffer;
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+dunes::test::CliResult run(const std::string& args) {
+  return dunes::test::run_cli(args);
 }
 
 fs::path scratch() {
-  const fs::path dir = fs::temp_directory_path() / "dunes_cli_test";
-  fs::create_directories(dir);
-  return dir;
+  return dunes::test::scratch_dir("dunes_cli_test");
 }
 
 fs::path write_scene(const std::string& name, const std::string& text) {
-  const fs::path p = scratch() / name;
-  std::ofstream(p) << text;
-  return p;
+  return dunes::test::write_file(scratch() / name, text);
 }
 
 const char* tiny = "[grid]\nnx = 128\nlength = 1.0\n[initial]\nheight = 0.02\nlength = 0.2\n"

@@ -2,19 +2,75 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 
 #include "dunes/io/netcdf.hpp"
 #include "dunes/io/scene.hpp"
 
 namespace dunes {
 
+namespace {
+
+using Fail = std::function<SceneError(const std::string&)>;
+
+// Reads a one-dimensional variable of `length` values; any other shape is refused (the netCDF
+// call would otherwise index past the start and count arrays).
+std::vector<double> read_series(const nc::File& file, const std::string& name, std::size_t length,
+                                const Fail& fail) {
+  const int var = file.variable(name);
+  const auto shape = file.variable_shape(var);
+  if (shape.size() != 1 || shape[0] != length)
+    throw fail("'" + name + "' must be one-dimensional with " + std::to_string(length) + " values");
+  std::vector<double> values(length);
+  const std::array<std::size_t, 1> start{0}, count{length};
+  file.read(var, start, count, values.data());
+  return values;
+}
+
+// The record of h(time, x) or h(time, y, x) to start from: `time_index` (-1: the last), or with
+// phase > 0 the last record of that flow phase.
+std::size_t record_index(const nc::File& file, std::size_t records, long time_index, long phase,
+                         const Fail& fail) {
+  if (records == 0)
+    throw fail("has no records");
+  long index = time_index < 0 ? static_cast<long>(records) - 1 : time_index;
+  if (phase > 0) {
+    if (!file.has_variable("phase"))
+      throw fail("initial.phase needs a 'phase' variable (a dunes output)");
+    const std::vector<double> phases = read_series(file, "phase", records, fail);
+    index = -1;
+    for (std::size_t r = 0; r < records; ++r)
+      if (phases[r] == static_cast<double>(phase))
+        index = static_cast<long>(r);
+    if (index < 0)
+      throw fail("has no record of phase " + std::to_string(phase) + " (initial.phase)");
+  }
+  if (index >= static_cast<long>(records))
+    throw fail("initial.time_index = " + std::to_string(time_index) + " but the file has " +
+               std::to_string(records) + " records");
+  return static_cast<std::size_t>(index);
+}
+
+} // namespace
+
 ReadProfile read_profile(const std::string& path, long time_index, const Grid1D& grid, long phase,
                          std::size_t ny) {
-  auto fail = [&](const std::string& why) -> SceneError {
+  const Fail fail = [&](const std::string& why) {
     return SceneError(path + ": initial.file: " + why);
   };
+  // The library's messages start with the path, which the error names already.
+  auto reason = [&](const nc::Error& e) {
+    const std::string what = e.what();
+    return what.rfind(path + ": ", 0) == 0 ? what.substr(path.size() + 2) : what;
+  };
   try {
-    nc::File file(path, nc::Mode::read);
+    const nc::File file = [&] {
+      try {
+        return nc::File(path, nc::Mode::read);
+      } catch (const nc::Error& e) {
+        throw fail("cannot be read as a netCDF file (" + reason(e) + ")");
+      }
+    }();
     if (!file.has_variable("h") || !file.has_variable("x"))
       throw fail("needs a variable h and a coordinate x");
     const int h_var = file.variable("h");
@@ -28,63 +84,35 @@ ReadProfile read_profile(const std::string& path, long time_index, const Grid1D&
     const std::size_t nx = shape.back();
     if (nx != grid.nx)
       throw fail("h has " + std::to_string(nx) + " cells but grid.nx = " + std::to_string(grid.nx));
-    std::vector<double> x(nx);
-    const std::array<std::size_t, 1> s0{0}, cx{nx};
-    file.read(file.variable("x"), s0, cx, x.data());
+    const std::vector<double> x = read_series(file, "x", nx, fail);
     const double dx = nx > 1 ? (x.back() - x.front()) / static_cast<double>(nx - 1) : 0.0;
-    if (std::abs(dx - grid.dx) > 1e-9 * grid.dx)
+    if (!(std::abs(dx - grid.dx) <= 1e-9 * grid.dx)) // also refuses a NaN coordinate
       throw fail("its cell size " + std::to_string(dx) +
                  " m differs from grid.length/grid.nx = " + std::to_string(grid.dx) + " m");
     ReadProfile out;
-    out.h.resize(nx * file_ny);
     if (shape.size() == 1) {
-      file.read(h_var, s0, cx, out.h.data());
-      out.h.resize(nx * ny);
-      for (std::size_t j = 1; j < ny; ++j)
-        std::copy(out.h.begin(), out.h.begin() + nx, out.h.begin() + j * nx);
-      return out;
-    }
-    const std::size_t records = shape[0];
-    if (records == 0)
-      throw fail("has no records");
-    long index = time_index < 0 ? static_cast<long>(records) - 1 : time_index;
-    if (phase > 0) {
-      if (!file.has_variable("phase"))
-        throw fail("initial.phase needs a 'phase' variable (a dunes output)");
-      std::vector<double> phases(records);
-      const std::array<std::size_t, 1> all{records};
-      file.read(file.variable("phase"), s0, all, phases.data());
-      index = -1;
-      for (std::size_t r = 0; r < records; ++r)
-        if (phases[r] == static_cast<double>(phase))
-          index = static_cast<long>(r);
-      if (index < 0)
-        throw fail("has no record of phase " + std::to_string(phase) + " (initial.phase)");
-    }
-    if (index >= static_cast<long>(records))
-      throw fail("initial.time_index = " + std::to_string(time_index) + " but the file has " +
-                 std::to_string(records) + " records");
-    if (shape.size() == 3) {
-      const std::array<std::size_t, 3> start{static_cast<std::size_t>(index), 0, 0},
-          count{1, file_ny, nx};
-      file.read(h_var, start, count, out.h.data());
+      out.h = read_series(file, "h", nx, fail);
     } else {
-      const std::array<std::size_t, 2> start{static_cast<std::size_t>(index), 0}, count{1, nx};
-      file.read(h_var, start, count, out.h.data());
+      const std::size_t index = record_index(file, shape[0], time_index, phase, fail);
+      out.h.resize(nx * file_ny);
+      const std::array<std::size_t, 3> start{index, 0, 0}, count{1, file_ny, nx};
+      if (shape.size() == 3)
+        file.read(h_var, start, count, out.h.data());
+      else // h(time, x): the same record without the y axis
+        file.read(h_var, std::array<std::size_t, 2>{index, 0}, std::array<std::size_t, 2>{1, nx},
+                  out.h.data());
+      if (file.has_variable("time"))
+        out.time = read_series(file, "time", shape[0], fail)[index];
     }
     out.h.resize(nx * ny);
     for (std::size_t j = file_ny; j < ny; ++j) // a profile into several slices: repeat it
       std::copy(out.h.begin(), out.h.begin() + nx, out.h.begin() + j * nx);
-    if (file.has_variable("time")) {
-      const std::array<std::size_t, 1> ts{static_cast<std::size_t>(index)}, one{1};
-      file.read(file.variable("time"), ts, one, &out.time);
-    }
     for (double v : out.h)
       if (!std::isfinite(v))
         throw fail("h holds a value that is not finite");
     return out;
   } catch (const nc::Error& e) {
-    throw fail(e.what());
+    throw fail(reason(e));
   }
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include <toml++/toml.h>
@@ -41,6 +42,8 @@ std::string written(const toml::node& node) {
     out << "(a table)";
   else if (node.is_array())
     out << "(an array)";
+  else if (auto* f = node.as_floating_point())
+    out << format_value(f->get()); // shortest form that reads back, not 17 digits
   else
     node.visit([&](const auto& v) { out << v; });
   return out.str();
@@ -107,11 +110,15 @@ Value convert(const ParamSpec& spec, const toml::node& node, const Where& w) {
   dunes::reject(spec, node, w, "unsupported kind");
 }
 
-const ParamSpec& lookup(const std::string& section, const std::string& key, const Where& w) {
+void require_section(const std::string& section, const Where& w) {
   if (!is_section(section)) {
     const auto hint = suggest_section(section);
     fail(w, "unknown section [" + section + "]" + (hint ? "; did you mean [" + *hint + "]?" : ""));
   }
+}
+
+const ParamSpec& lookup(const std::string& section, const std::string& key, const Where& w) {
+  require_section(section, w);
   const ParamSpec* spec = find_parameter(section, key);
   if (!spec) {
     const auto hint = suggest_key(section, key);
@@ -121,8 +128,24 @@ const ParamSpec& lookup(const std::string& section, const std::string& key, cons
   return *spec;
 }
 
+// Cells of one run (nx * ny): the largest profile the table allows.
+constexpr std::size_t max_cells = std::size_t{1} << 24;
+
+// The name under which a key of [[flow.phase]] number k (from 0) is located.
+std::string phase_key(std::size_t k, const std::string& key) {
+  return "flow.phase[" + std::to_string(k + 1) + "]" + (key.empty() ? "" : "." + key);
+}
+
+// An input file named in a scene, relative to the scene's directory (empty: the working one).
+std::string resolved(const std::string& file, const std::filesystem::path& scene_dir) {
+  if (file.empty() || scene_dir.empty() || !std::filesystem::path(file).is_relative())
+    return file;
+  return (scene_dir / file).lexically_normal().string();
+}
+
 struct Checker {
   const Scene& scene;
+  std::filesystem::path scene_dir;
   std::vector<std::pair<std::string, Where>> locations; // where each explicit key was set
 
   bool given(const std::string& name) const {
@@ -175,10 +198,11 @@ struct Checker {
         const auto& phase = p.schedule[k];
         if (phase.end == PhaseEnd::end_time) {
           if (known && phase.end_time <= known_end)
-            throw SceneError(scene.source + ": [[flow.phase]] #" + std::to_string(k + 1) +
-                             ": end_time = " + format_value(phase.end_time) +
-                             " s must come after the end of the previous phase (" +
-                             format_value(known_end) + " s)");
+            fail(at(phase_key(k, "end_time")),
+                 "[[flow.phase]] #" + std::to_string(k + 1) +
+                     ": end_time = " + format_value(phase.end_time) +
+                     " s must come after the end of the previous phase (" +
+                     format_value(known_end) + " s)");
           known_end = phase.end_time;
           known = true;
         } else if (phase.end == PhaseEnd::duration) {
@@ -188,6 +212,10 @@ struct Checker {
         }
       }
     }
+    if (m.grid.nx * m.slices.ny > max_cells)
+      contradiction(given("slices.ny") ? "slices.ny" : "grid.nx",
+                    "grid.nx * slices.ny = " + std::to_string(m.grid.nx * m.slices.ny) +
+                        " cells; a run holds at most " + std::to_string(max_cells));
     const auto& init = p.initial;
     const double L = m.grid.length;
     if (init.centre > L)
@@ -232,6 +260,11 @@ struct Checker {
       contradiction("initial.centre_y", "lies outside the domain [0, slices.width]");
     if (init.shape == InitialShape::gaussian && !(init.length > 0.0))
       contradiction("initial.length", "a Gaussian hill needs a width > 0");
+    const double dx = L / static_cast<double>(m.grid.nx);
+    if (init.shape == InitialShape::sinusoid && !(init.wavelength >= 2.0 * dx))
+      contradiction("initial.wavelength", "a sinusoid needs at least two cells per wavelength: "
+                                          "wavelength >= 2 grid.length/grid.nx = " +
+                                              format_value(2.0 * dx) + " m");
     if (init.shape == InitialShape::sinusoid && m.grid.boundary == Boundary::periodic) {
       const double waves = L / init.wavelength;
       if (std::abs(waves - std::round(waves)) > 1e-9 * waves || std::round(waves) < 1)
@@ -245,6 +278,23 @@ struct Checker {
       contradiction("initial.phase", "give either initial.phase or initial.time_index, not both");
     if (init.shape != InitialShape::file && given("initial.file"))
       contradiction("initial.file", "is only read with initial.shape = \"file\"");
+    if (init.shape == InitialShape::file)
+      check_input_file("initial.file", init.file);
+  }
+
+  // The file exists and can be opened; what it holds is checked where it is read.
+  void check_input_file(const std::string& key, const std::string& written) const {
+    const std::string path = resolved(written, scene_dir);
+    std::error_code error;
+    const auto status = std::filesystem::status(path, error);
+    const std::string named = key + " = \"" + written + "\": ";
+    const std::string looked = path == written ? "" : " (looked for " + path + ")";
+    if (!std::filesystem::exists(status))
+      fail(at(key), named + "no such file" + looked);
+    if (std::filesystem::is_directory(status))
+      fail(at(key), named + "is a directory, not a netCDF file" + looked);
+    if (!std::ifstream(path))
+      fail(at(key), named + "cannot be opened for reading" + looked);
   }
 };
 
@@ -266,8 +316,11 @@ std::vector<std::pair<std::string, std::string>> Scene::effective() const {
   return out;
 }
 
-Scene parse_scene(const std::string& text, const std::string& source,
-                  const std::vector<std::string>& overrides) {
+namespace {
+
+// Relative input files are relative to `scene_dir` (empty: the working directory).
+Scene parse_in(const std::string& text, const std::string& source,
+               const std::vector<std::string>& overrides, const std::filesystem::path& scene_dir) {
   toml::table table;
   try {
     table = toml::parse(text, source);
@@ -292,7 +345,7 @@ Scene parse_scene(const std::string& text, const std::string& source,
   }
   scene.params = default_parameters(fluid);
 
-  Checker checker{scene, {}};
+  Checker checker{scene, scene_dir, {}};
   auto assign = [&](const ParamSpec& spec, const Value& v, const Where& w) {
     spec.set(scene.params, v);
     scene.explicit_keys.push_back(spec.name());
@@ -306,11 +359,12 @@ Scene parse_scene(const std::string& text, const std::string& source,
       fail(w, "flow.phase must be written as [[flow.phase]] tables, one per phase");
     for (const auto& item : *phases) {
       const auto& phase = *item.as_table();
-      const Where pw = where(source, item);
-      const std::string label =
-          "[[flow.phase]] #" + std::to_string(scene.params.schedule.size() + 1);
+      const std::size_t index = scene.params.schedule.size();
+      const std::string label = "[[flow.phase]] #" + std::to_string(index + 1);
+      const std::string table_name = phase_key(index, "");
+      checker.locations.emplace_back(table_name, where(source, item));
       scene.params.schedule.push_back(default_phase());
-      int ends = 0;
+      std::string ends; // the keys that end the phase, as written
       for (const auto& [key, value] : phase) {
         const Where kw = where(source, value);
         const ParamSpec& spec = lookup("flow.phase", std::string(key.str()), kw);
@@ -318,9 +372,12 @@ Scene parse_scene(const std::string& text, const std::string& source,
         spec.set(scene.params, v);
         auto& p = scene.params.schedule.back();
         const std::string k(key.str());
+        checker.locations.emplace_back(phase_key(index, k), kw);
         if (k == "duration" || k == "end_time" || k == "duration_tc" ||
             (k == "steady" && std::get<bool>(v))) {
-          ++ends;
+          if (!ends.empty())
+            fail(kw, label + ": give exactly one end, not both " + ends + " and " + k);
+          ends = k;
           p.end = k == "duration"      ? PhaseEnd::duration
                   : k == "end_time"    ? PhaseEnd::end_time
                   : k == "duration_tc" ? PhaseEnd::duration_tc
@@ -328,13 +385,15 @@ Scene parse_scene(const std::string& text, const std::string& source,
         }
       }
       const auto& p = scene.params.schedule.back();
-      if (ends != 1)
-        fail(pw,
+      if (ends.empty())
+        fail(checker.at(table_name),
              label + ": give exactly one end: duration, end_time, duration_tc or steady = true");
       if (p.end == PhaseEnd::steady && !(p.max_duration > 0.0))
-        fail(pw, label + ": a steady phase needs max_duration (s) as a guard");
+        fail(checker.at(phase_key(index, "steady")),
+             label + ": a steady phase needs max_duration (s) as a guard");
       if (p.end != PhaseEnd::steady && p.max_duration > 0.0)
-        fail(pw, label + ": max_duration only guards a phase with steady = true");
+        fail(checker.at(phase_key(index, "max_duration")),
+             label + ": max_duration only guards a phase with steady = true");
     }
   };
 
@@ -342,11 +401,14 @@ Scene parse_scene(const std::string& text, const std::string& source,
     const std::string section(section_key.str());
     const Where w = where(source, section_node);
     auto* entries = section_node.as_table();
+    if (!entries && is_section(section))
+      fail(w, "[" + section + "] must be one table, written [" + section + "]");
     if (!entries) {
       const auto hint = suggest_key("", section);
       fail(w, "'" + section + "' must be inside a section such as [grid]" +
                   (hint ? "; did you mean '" + *hint + "'?" : ""));
     }
+    require_section(section, w); // also an empty one
     for (const auto& [key, node] : *entries) {
       const Where kw = where(source, node);
       if (section == "flow" && key.str() == "phase") {
@@ -384,24 +446,31 @@ Scene parse_scene(const std::string& text, const std::string& source,
   }
 
   checker.run();
+  scene.params.initial.file = resolved(scene.params.initial.file, scene_dir);
   for (auto& phase : scene.params.schedule)
     if (phase.u_star < 0.0)
       phase.u_star = scene.params.model.flow.u_star;
   return scene;
 }
 
+} // namespace
+
+Scene parse_scene(const std::string& text, const std::string& source,
+                  const std::vector<std::string>& overrides) {
+  return parse_in(text, source, overrides, {});
+}
+
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw SceneError(path + ": is a directory, not a scene file");
   std::ifstream in(path);
   if (!in)
     throw SceneError(path + ": cannot read the scene file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  Scene scene = parse_scene(buffer.str(), path, overrides);
-  // Relative input files are relative to the scene file's directory.
-  auto& file = scene.params.initial.file;
-  if (!file.empty() && std::filesystem::path(file).is_relative())
-    file = (std::filesystem::path(path).parent_path() / file).lexically_normal().string();
-  return scene;
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad())
+    throw SceneError(path + ": cannot read the scene file");
+  return parse_in(text, path, overrides, std::filesystem::path(path).parent_path());
 }
 
 } // namespace dunes

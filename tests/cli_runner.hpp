@@ -1,0 +1,48 @@
+#pragma once
+// Runs the dunes command line (DUNES_CLI) as a user would, for the CLI tests.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace dunes::test {
+
+struct CliResult {
+  int status = -1;    // exit status; -1 when the program did not exit normally
+  int signal = 0;     // the signal that ended the shell running it, if one did
+  std::string output; // stdout and stderr
+};
+
+inline CliResult run_cli(const std::string& args) {
+  const std::string command = std::string(DUNES_CLI) + " " + args + " 2>&1";
+  CliResult r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe)
+    return r;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe))
+    r.output += buffer;
+  const int raw = pclose(pipe);
+  if (WIFEXITED(raw))
+    r.status = WEXITSTATUS(raw); // a shell reports a child killed by signal s as 128 + s
+  else if (WIFSIGNALED(raw))
+    r.signal = WTERMSIG(raw);
+  return r;
+}
+
+// A directory of the system's temporary one for a test's files, created if need be.
+inline std::filesystem::path scratch_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// Writes `text` byte for byte to `path` and returns the path.
+inline std::filesystem::path write_file(const std::filesystem::path& path,
+                                        const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+} // namespace dunes::test
