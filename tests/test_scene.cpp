@@ -1,8 +1,10 @@
 // Scenes: parsing, defaults, overrides and the errors a researcher sees for bad input.
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <string>
 
+#include "dunes/initial.hpp"
 #include "dunes/io/scene.hpp"
 
 using namespace dunes;
@@ -193,4 +195,17 @@ TEST(SceneErrors, MissingFileIsReported) {
 TEST(Scene, HeapFromMassTakesOneOfHeightOrLength) {
   const Scene s = parse_scene("[initial]\nmass = 2\nheight = 0.073\n", "m.toml");
   EXPECT_DOUBLE_EQ(s.params.initial.mass, 2.0);
+}
+
+TEST(Scene, TheSizeNotGivenFollowsFromTheMassOrVolume) {
+  // The default height must not stand in for the one a mass and a length determine.
+  const Scene heap = parse_scene("[initial]\nmass = 2\nlength = 0.8\n", "m.toml");
+  const HeapShape h = heap_shape(heap.params.initial, heap.params.model.grains);
+  EXPECT_DOUBLE_EQ(h.length, 0.8);
+  EXPECT_DOUBLE_EQ(h.height, 2.0 * 2.0 / (2500.0 * 0.6 * 0.09) / 0.8);
+  const Scene cone = parse_scene(
+      "[slices]\nny = 8\n[initial]\nshape = \"cone\"\nvolume = 1e-6\nradius = 0.01\n", "c.toml");
+  const ConeShape c = cone_shape(cone.params.initial);
+  EXPECT_DOUBLE_EQ(c.radius, 0.01);
+  EXPECT_NEAR(c.height, 3e-6 / (std::numbers::pi * 1e-4), 1e-15);
 }

@@ -232,6 +232,8 @@ struct Checker {
                       "a heap needs a height and a length > 0, or a mass with one of them");
       }
       const HeapShape heap = heap_shape(init, m.grains);
+      require_allowed("initial.mass", "initial.height", heap.height, "the heap's height");
+      require_allowed("initial.mass", "initial.length", heap.length, "the heap's length");
       if (heap.length >= L)
         contradiction("initial.length", "the heap is longer than the domain");
     }
@@ -249,6 +251,9 @@ struct Checker {
         contradiction("initial.radius",
                       "a cone needs a height and a radius > 0, or a volume with one of them");
       }
+      const ConeShape cone = cone_shape(init);
+      require_allowed("initial.volume", "initial.height", cone.height, "the cone's height");
+      require_allowed("initial.volume", "initial.radius", cone.radius, "the cone's radius");
     }
     if (init.shape == InitialShape::gaussian_hill && !(init.radius > 0.0 && init.height > 0.0))
       contradiction("initial.radius", "a round Gaussian hill needs a radius and a height > 0");
@@ -280,6 +285,16 @@ struct Checker {
       contradiction("initial.file", "is only read with initial.shape = \"file\"");
     if (init.shape == InitialShape::file)
       check_input_file("initial.file", init.file);
+  }
+
+  // A size derived from `key` (a mass or a volume) must lie in the range of the `size` it gives.
+  void require_allowed(const std::string& key, const std::string& size, double value,
+                       const std::string& what) const {
+    const auto dot = size.find('.');
+    const ParamSpec& spec = *find_parameter(size.substr(0, dot), size.substr(dot + 1));
+    if (!spec.range.contains(value))
+      contradiction(key, "gives " + what + " = " + format_value(value) + ", outside " +
+                             spec.allowed() + " (" + size + ")");
   }
 
   // The file exists and can be opened; what it holds is checked where it is read.
@@ -445,6 +460,17 @@ Scene parse_in(const std::string& text, const std::string& source,
     assign(spec, convert(spec, *parsed.get("v"), w), w);
   }
 
+  // With a mass (volume) the size not given follows from it (initial.cpp); its default must not
+  // stand in for it.
+  auto& init = scene.params.initial;
+  const bool from_mass = init.shape == InitialShape::heap && init.mass > 0.0;
+  const bool from_volume = init.shape == InitialShape::cone && init.volume > 0.0;
+  if ((from_mass || from_volume) && !checker.given("initial.height"))
+    init.height = 0.0;
+  if (from_mass && !checker.given("initial.length"))
+    init.length = 0.0;
+  if (from_volume && !checker.given("initial.radius"))
+    init.radius = 0.0;
   checker.run();
   scene.params.initial.file = resolved(scene.params.initial.file, scene_dir);
   for (auto& phase : scene.params.schedule)
