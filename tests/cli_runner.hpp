@@ -1,8 +1,6 @@
 #pragma once
 // Runs the dunes command line (DUNES_CLI) as a user would, for the CLI tests.
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <string>
 #include <sys/wait.h>
 
@@ -29,20 +27,6 @@ inline CliResult run_cli(const std::string& args) {
   else if (WIFSIGNALED(raw))
     r.signal = WTERMSIG(raw);
   return r;
-}
-
-// A directory of the system's temporary one for a test's files, created if need be.
-inline std::filesystem::path scratch_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / name;
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-// Writes `text` byte for byte to `path` and returns the path.
-inline std::filesystem::path write_file(const std::filesystem::path& path,
-                                        const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
 }
 
 } // namespace dunes::test

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli_runner.hpp"
+#include "scratch_files.hpp"
 
 namespace fs = std::filesystem;
 

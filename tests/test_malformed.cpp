@@ -18,6 +18,7 @@
 
 #include "cli_runner.hpp"
 #include "dunes/io/netcdf.hpp"
+#include "scratch_files.hpp"
 
 namespace fs = std::filesystem;
 using dunes::test::run_cli;

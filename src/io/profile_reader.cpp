@@ -1,8 +1,16 @@
 #include "dunes/io/profile_reader.hpp"
 
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <functional>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "dunes/io/netcdf.hpp"
 #include "dunes/io/scene.hpp"
@@ -12,6 +20,9 @@ namespace dunes {
 namespace {
 
 using Fail = std::function<SceneError(const std::string&)>;
+
+// Longest time (s) reading one profile may take; a damaged file can make the library loop.
+constexpr unsigned reading_time_limit = 60;
 
 // Reads a one-dimensional variable of `length` values; any other shape is refused (the netCDF
 // call would otherwise index past the start and count arrays).
@@ -51,13 +62,8 @@ std::size_t record_index(const nc::File& file, std::size_t records, long time_in
   return static_cast<std::size_t>(index);
 }
 
-} // namespace
-
-ReadProfile read_profile(const std::string& path, long time_index, const Grid1D& grid, long phase,
-                         std::size_t ny) {
-  const Fail fail = [&](const std::string& why) {
-    return SceneError(path + ": initial.file: " + why);
-  };
+ReadProfile read_in_process(const std::string& path, long time_index, const Grid1D& grid,
+                            long phase, std::size_t ny, const Fail& fail) {
   // The library's messages start with the path, which the error names already.
   auto reason = [&](const nc::Error& e) {
     const std::string what = e.what();
@@ -114,6 +120,109 @@ ReadProfile read_profile(const std::string& path, long time_index, const Grid1D&
   } catch (const nc::Error& e) {
     throw fail(reason(e));
   }
+}
+
+// The profile crosses the pipe from the reading process as: status byte, then the time, the
+// number of heights and the heights (status 'r'), or the error message (status 'e').
+void send(int fd, const void* data, std::size_t size) {
+  const char* p = static_cast<const char*>(data);
+  while (size > 0) {
+    const ssize_t n = ::write(fd, p, size);
+    if (n <= 0)
+      return;
+    p += n;
+    size -= static_cast<std::size_t>(n);
+  }
+}
+
+std::string receive_all(int fd) {
+  std::string data;
+  char buffer[65536];
+  ssize_t n;
+  while ((n = ::read(fd, buffer, sizeof buffer)) > 0 || (n < 0 && errno == EINTR))
+    if (n > 0)
+      data.append(buffer, static_cast<std::size_t>(n));
+  return data;
+}
+
+[[noreturn]] void read_and_send(int fd, const std::function<ReadProfile()>& read) {
+  ::alarm(reading_time_limit);
+  try {
+    const ReadProfile p = read();
+    const std::uint64_t n = p.h.size();
+    send(fd, "r", 1);
+    send(fd, &p.time, sizeof p.time);
+    send(fd, &n, sizeof n);
+    send(fd, p.h.data(), n * sizeof(double));
+  } catch (const std::exception& e) {
+    send(fd, "e", 1);
+    send(fd, e.what(), std::strlen(e.what()));
+  }
+  ::close(fd);
+  std::_Exit(0); // no exit handlers: they belong to the parent
+}
+
+ReadProfile decode(const std::string& data, const Fail& fail) {
+  if (data.size() > 1 && data[0] == 'e')
+    throw SceneError(data.substr(1));
+  ReadProfile p;
+  std::uint64_t n = 0;
+  const std::size_t head = 1 + sizeof p.time + sizeof n;
+  if (data.size() >= head && data[0] == 'r') {
+    std::memcpy(&p.time, data.data() + 1, sizeof p.time);
+    std::memcpy(&n, data.data() + 1 + sizeof p.time, sizeof n);
+    if (data.size() == head + n * sizeof(double)) {
+      p.h.resize(n);
+      std::memcpy(p.h.data(), data.data() + head, n * sizeof(double));
+      return p;
+    }
+  }
+  throw fail("the process reading it ended without a result");
+}
+
+} // namespace
+
+// The netCDF and HDF5 libraries do not survive every damaged file (an HDF5 file with a broken
+// link table can abort in free()), so the file is read in a child process: a crash or a hang
+// there becomes an error here, and this process never runs the libraries on it.
+ReadProfile read_profile(const std::string& path, long time_index, const Grid1D& grid, long phase,
+                         std::size_t ny) {
+  const Fail fail = [&](const std::string& why) {
+    return SceneError(path + ": initial.file: " + why);
+  };
+  const auto read = [&] { return read_in_process(path, time_index, grid, phase, ny, fail); };
+  int fds[2];
+  if (::pipe(fds) != 0)
+    return read();
+  std::fflush(nullptr); // the child must not write out the parent's buffered output again
+  const pid_t child = ::fork();
+  if (child < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return read();
+  }
+  if (child == 0) {
+    ::close(fds[0]);
+    read_and_send(fds[1], read);
+  }
+  ::close(fds[1]);
+  const std::string data = receive_all(fds[0]);
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status)) {
+    const int signal = WTERMSIG(status);
+    if (signal == SIGALRM)
+      throw fail("reading it took more than " + std::to_string(reading_time_limit) +
+                 " s; the file is damaged");
+    throw fail("the file is damaged: the netCDF library failed on it (" +
+               std::string(strsignal(signal)) + ")");
+  }
+  ReadProfile p = decode(data, fail);
+  if (p.h.size() != grid.nx * ny)
+    throw fail("the process reading it returned " + std::to_string(p.h.size()) + " heights");
+  return p;
 }
 
 } // namespace dunes
