@@ -1,8 +1,9 @@
 // Fuzzing the scene parser: random mutations of the scenes in configs/ (byte flips, deletions,
 // duplications, spliced lines, numbers turned into NaN, infinities, huge or negative values,
-// values of other types). Each case must either give a scene whose every parameter lies in its
-// allowed range and whose initial bed is finite, or be refused with a SceneError that says why;
-// never a crash, another exception or a hang. A fixed seed makes every run try the same cases.
+// values of other types), some with --set overrides of odd values. Each case must either give a
+// scene whose every parameter lies in its allowed range and whose initial bed is finite, or be
+// refused with a SceneError that says why; never a crash, another exception or a hang. A fixed seed
+// makes every run try the same cases.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -105,6 +106,21 @@ std::string mutate(const std::string& seed, const std::vector<std::string>& seed
   return text;
 }
 
+// --set arguments for one case in four: a known or misspelt key, an odd or mutated value.
+std::vector<std::string> random_overrides(test::Random& random) {
+  std::vector<std::string> out;
+  if (random.below(4) != 0)
+    return out;
+  const auto table = parameter_table();
+  const std::size_t n = 1 + random.below(2);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& spec = table[random.below(table.size())];
+    std::string item = spec.name() + "=" + random.pick(odd_values);
+    out.push_back(random.below(3) == 0 ? test::edit_bytes(item, random, "=.,[]\"") : item);
+  }
+  return out;
+}
+
 // An accepted scene must hold only values its table allows, and a finite initial bed.
 void expect_usable(const Scene& scene, const std::string& text) {
   const auto& p = scene.params;
@@ -140,16 +156,21 @@ TEST(FuzzScene, MutatedScenesParseCleanlyOrAreRefusedWithAReason) {
   const auto begin = std::chrono::steady_clock::now();
   for (int k = 0; k < cases; ++k, ++tried) {
     const std::string text = mutate(random.pick(seeds), seeds, random);
+    const std::vector<std::string> overrides = random_overrides(random);
+    std::string input = text; // as a failure reports it
+    for (const auto& o : overrides)
+      input += "\n--set " + o;
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      const Scene scene = parse_scene(text, "fuzz.toml");
+      const Scene scene = parse_scene(text, "fuzz.toml", overrides);
       ++accepted;
-      expect_usable(scene, text);
+      expect_usable(scene, input);
     } catch (const SceneError& e) {
       ++refused;
-      EXPECT_GT(std::string(e.what()).size(), std::string("fuzz.toml: ").size()) << text;
+      EXPECT_GT(std::string(e.what()).size(), std::string("fuzz.toml: ").size()) << input;
     } catch (const std::exception& e) {
-      ADD_FAILURE() << "case " << k << ": " << typeid(e).name() << ": " << e.what() << "\n" << text;
+      ADD_FAILURE() << "case " << k << ": " << typeid(e).name() << ": " << e.what() << "\n"
+                    << input;
     }
     slowest = std::max(
         slowest, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
