@@ -17,3 +17,9 @@ file(GLOB verification_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verif
 foreach(t ${unit_tests} ${verification_tests})
   dunes_test(${t})
 endforeach()
+
+# libFuzzer targets (the `fuzz` preset); CI runs the GoogleTest fuzz tests above instead.
+option(DUNES_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang with libFuzzer)" OFF)
+if(DUNES_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -127,7 +127,7 @@ void OutputWriter::write(const Snapshot& s) {
       file_.write(var, std::span(start).first(1), std::span(one).first(1), &v);
     } else {
       const auto it = std::find_if(s.fields.begin(), s.fields.end(),
-                                   [&](const auto& p) { return p.first == name; });
+                                   [&name = name](const auto& p) { return p.first == name; });
       if (it == s.fields.end())
         throw std::logic_error("snapshot lacks the field " + name);
       if (ny_ > 1) {
