@@ -29,3 +29,9 @@ add_test(NAME install_consumer
           ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER} ${CMAKE_GENERATOR} "${CMAKE_BUILD_TYPE}"
           "${CMAKE_CXX_FLAGS}")
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+
+# libFuzzer targets (the `fuzz` preset); CI runs the GoogleTest fuzz tests above instead.
+option(DUNES_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang with libFuzzer)" OFF)
+if(DUNES_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

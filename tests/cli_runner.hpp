@@ -1,0 +1,32 @@
+#pragma once
+// Runs the dunes command line (DUNES_CLI) as a user would, for the CLI tests.
+#include <cstdio>
+#include <string>
+#include <sys/wait.h>
+
+namespace dunes::test {
+
+struct CliResult {
+  int status = -1;    // exit status; -1 when the program did not exit normally
+  int signal = 0;     // the signal that ended the shell running it, if one did
+  std::string output; // stdout and stderr
+};
+
+inline CliResult run_cli(const std::string& args) {
+  const std::string command = std::string(DUNES_CLI) + " " + args + " 2>&1";
+  CliResult r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe)
+    return r;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe))
+    r.output += buffer;
+  const int raw = pclose(pipe);
+  if (WIFEXITED(raw))
+    r.status = WEXITSTATUS(raw); // a shell reports a child killed by signal s as 128 + s
+  else if (WIFSIGNALED(raw))
+    r.signal = WTERMSIG(raw);
+  return r;
+}
+
+} // namespace dunes::test
