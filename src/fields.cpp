@@ -9,21 +9,24 @@ namespace dunes {
 namespace {
 constexpr std::array fields{
     FieldInfo{"h", "m", "bed elevation above the datum of the non-erodible floor",
-              FieldLocation::cell, "", "bed_surface__elevation", BmiRole::input_output},
+              FieldLocation::cell, "", "bed_surface__elevation", BmiRole::input_output, "",
+              "bed_elevation"},
     FieldInfo{"h_flow", "m", "surface seen by the flow: bed or separation-bubble envelope",
-              FieldLocation::cell, "", "flow_bottom_surface__elevation", BmiRole::output},
+              FieldLocation::cell, "", "flow_bottom_surface__elevation", BmiRole::output, "",
+              "flow_surface_elevation"},
     FieldInfo{"tau", "Pa", "bed shear stress", FieldLocation::cell, "",
-              "bed_surface_flow__shear_stress", BmiRole::output},
+              "bed_surface_flow__shear_stress", BmiRole::output, "", "shear_stress"},
     FieldInfo{"q", "m2 s-1",
               "sand flux per unit width, bulk volume, positive along +x (of the recorded state, "
               "before a step's floor limit)",
-              FieldLocation::face, "", "bed_sand__bulk_volume_flux_per_unit_width",
-              BmiRole::output},
+              FieldLocation::face, "", "bed_sand__bulk_volume_flux_per_unit_width", BmiRole::output,
+              "", "sand_flux"},
     FieldInfo{"flow_direction", "1", "flow direction sign s_f (+1 along +x, -1, 0 stopped)",
               FieldLocation::series, "", "bed_surface_flow__x_direction_sign",
-              BmiRole::input_output, "flow.direction"},
+              BmiRole::input_output, "flow.direction", "direction"},
     FieldInfo{"u_star", "m s-1", "undisturbed shear velocity", FieldLocation::series, "",
-              "bed_surface_flow__shear_velocity", BmiRole::input_output, "flow.u_star"},
+              "bed_surface_flow__shear_velocity", BmiRole::input_output, "flow.u_star",
+              "shear_velocity"},
     FieldInfo{"sand_volume", "m2", "sand volume above the floor per unit width (bulk)",
               FieldLocation::series},
     FieldInfo{"sand_in", "m2", "cumulative sand volume per unit width entered (bulk)",
@@ -70,6 +73,30 @@ constexpr std::array fields{
 };
 } // namespace
 
+std::string_view to_string(FieldLocation location) {
+  switch (location) {
+  case FieldLocation::cell:
+    return "cell";
+  case FieldLocation::face:
+    return "face";
+  case FieldLocation::series:
+    return "series";
+  }
+  return "";
+}
+
+std::string_view to_string(BmiRole role) {
+  switch (role) {
+  case BmiRole::none:
+    return "none";
+  case BmiRole::output:
+    return "output";
+  case BmiRole::input_output:
+    return "input_output";
+  }
+  return "";
+}
+
 std::span<const FieldInfo> output_fields() {
   return fields;
 }
@@ -79,6 +106,15 @@ const FieldInfo& field_info(std::string_view name) {
     if (f.name == name)
       return f;
   throw std::out_of_range("no output field named '" + std::string(name) + "'");
+}
+
+const FieldInfo* find_field(std::string_view name) {
+  if (name.empty())
+    return nullptr;
+  for (const auto& f : fields)
+    if (f.name == name || f.csdms_name == name || f.alias == name)
+      return &f;
+  return nullptr;
 }
 
 } // namespace dunes

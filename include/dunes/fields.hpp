@@ -20,12 +20,20 @@ struct FieldInfo {
   std::string_view csdms_name = "";    // CSDMS Standard Name: the field's BMI variable name
   BmiRole bmi = BmiRole::none;
   std::string_view parameter = ""; // scene parameter "section.key" a BMI input stands for
+  std::string_view alias = "";     // a descriptive short name for scripts (e.g. the Python layer)
 };
+
+// The names of the enumerators: "cell", "face", "series"; "none", "output", "input_output".
+std::string_view to_string(FieldLocation location);
+std::string_view to_string(BmiRole role);
 
 // Every field a profile run writes, in output order.
 std::span<const FieldInfo> output_fields();
 
 // The entry for `name`; throws std::out_of_range naming it if there is none.
 const FieldInfo& field_info(std::string_view name);
+
+// The entry that `name` names by its netCDF name, CSDMS name or alias; null if none does.
+const FieldInfo* find_field(std::string_view name);
 
 } // namespace dunes
