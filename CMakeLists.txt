@@ -65,6 +65,7 @@ add_library(dunes_core
   src/run.cpp
   src/bmi.cpp
   src/check.cpp
+  src/reference_docs.cpp
   src/diagnostics/shape.cpp
   src/diagnostics/steady.cpp
   src/diagnostics/static_fraction.cpp
@@ -86,6 +87,7 @@ target_compile_options(dunes_core PRIVATE ${DUNES_WARNINGS})
 
 add_executable(dunes src/cli/main.cpp)
 target_link_libraries(dunes PRIVATE dunes_core CLI11::CLI11)
+target_sources(dunes PRIVATE src/cli/config_command.cpp) # dunes config
 target_compile_options(dunes PRIVATE ${DUNES_WARNINGS})
 
 # Install: the CLI, the library, the public headers and the CMake package `dunes` (dunes::core);

@@ -29,3 +29,7 @@ add_test(NAME install_consumer
           ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER} ${CMAKE_GENERATOR} "${CMAKE_BUILD_TYPE}"
           "${CMAKE_CXX_FLAGS}")
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+
+# docs/parameters.md against the tables it is generated from (dunes config --markdown; < 1 s).
+add_test(NAME docs_parameters
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_parameters.sh $<TARGET_FILE:dunes> ${PROJECT_SOURCE_DIR})

@@ -8,6 +8,8 @@
 #include <string>
 #include <sys/wait.h>
 
+#include "dunes/reference_docs.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -60,6 +62,25 @@ TEST(Cli, CheckPrintsParametersAndScales) {
   for (const char* part : {"[grid]", "nx = 128", "L_drag = ", "L_sat = ", "shields_number",
                            "q_sat_flat", "stability_step_flat_bed"})
     EXPECT_NE(r.output.find(part), std::string::npos) << part;
+}
+
+TEST(Cli, ConfigPrintsTheGeneratedReferenceTexts) {
+  EXPECT_EQ(run("config --markdown").output, dunes::parameters_markdown());
+  EXPECT_EQ(run("config --template").output, dunes::scene_template(dunes::Fluid::water));
+  const auto air = run("config --template --fluid air");
+  EXPECT_EQ(air.output, dunes::scene_template(dunes::Fluid::air));
+  const auto r = run("check " + write_scene("template.toml", air.output).string());
+  EXPECT_EQ(r.status, 0) << r.output;
+}
+
+TEST(Cli, ConfigUsageErrorsExitWithStatusTwo) {
+  const auto none = run("config");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.output.find("--template or --markdown"), std::string::npos) << none.output;
+  EXPECT_EQ(run("config --template --markdown").status, 2);
+  const auto sand = run("config --template --fluid sand");
+  EXPECT_EQ(sand.status, 2);
+  EXPECT_NE(sand.output.find("water"), std::string::npos) << sand.output;
 }
 
 TEST(Cli, BadSceneExitsWithStatusTwoAndAClearMessage) {

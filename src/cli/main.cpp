@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "config_command.hpp"
 #include "dunes/io/netcdf.hpp"
 #include "dunes/run.hpp"
 #include "dunes/simulation.hpp"
@@ -168,12 +169,17 @@ int main(int argc, char** argv) {
   compare->add_option("--set", overrides, "override a parameter in every run (repeatable)");
   compare->add_option("-o,--output-dir", compare_dir, "directory of the three outputs");
 
+  const auto config = dunes::cli::add_config_command(app); // src/cli/config_command.cpp
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : exit_bad_input;
   }
+
+  if (*config->app)
+    return dunes::cli::run_config_command(*config);
 
   try {
     if (*compare)

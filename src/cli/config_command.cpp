@@ -1,0 +1,38 @@
+#include "config_command.hpp"
+
+#include <cstdio>
+#include <iostream>
+
+#include "dunes/reference_docs.hpp"
+
+namespace dunes::cli {
+
+std::unique_ptr<ConfigCommand> add_config_command(CLI::App& app) {
+  auto command = std::make_unique<ConfigCommand>();
+  command->app = app.add_subcommand(
+      "config", "print a scene template with every key, or the parameter reference page");
+  auto* templ = command->app->add_flag(
+      "--template", command->scene_template,
+      "a commented scene: every key, its units, defaults, allowed values and meaning");
+  auto* markdown = command->app->add_flag("--markdown", command->markdown,
+                                          "the Markdown reference page docs/parameters.md");
+  templ->excludes(markdown);
+  command->app->add_option("--fluid", command->fluid, "the defaults the template's values show")
+      ->check(CLI::IsMember({"water", "air"}));
+  return command;
+}
+
+int run_config_command(const ConfigCommand& command) {
+  if (command.markdown) {
+    std::cout << parameters_markdown();
+    return 0;
+  }
+  if (command.scene_template) {
+    std::cout << scene_template(command.fluid == "air" ? Fluid::air : Fluid::water);
+    return 0;
+  }
+  std::fprintf(stderr, "dunes config: give --template or --markdown\n");
+  return 2;
+}
+
+} // namespace dunes::cli
