@@ -79,7 +79,8 @@ target_include_directories(dunes_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(dunes_core PUBLIC cxx_std_20) # the public headers use C++20
-set_target_properties(dunes_core PROPERTIES EXPORT_NAME core) # dunes::core, as in the build tree
+# dunes::core, as in the build tree; position independent, to link into the Python module too.
+set_target_properties(dunes_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(dunes_core
   PUBLIC Eigen3::Eigen
   PRIVATE PkgConfig::FFTW3 netCDF::netcdf tomlplusplus::tomlplusplus)
@@ -113,6 +114,18 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dunesConfig.cmake
 if(DUNES_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# The Python package (python/) where Debian's pybind11-dev is installed, for Debian's Python.
+if(NOT DEFINED Python_EXECUTABLE)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND)
+  add_subdirectory(python)
+else()
+  message(STATUS "pybind11 not found: the Python package is not built")
 endif()
 
 if(DUNES_BUILD_BENCH)

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -26,16 +28,12 @@ const std::string u_star = "bed_surface_flow__shear_velocity";
 const std::string direction = "bed_surface_flow__x_direction_sign";
 
 // An off-centre heap on a short ring (water defaults), so that its mirror image differs.
-const std::string small_heap = R"(
-[grid]
-nx = 64
-length = 0.4
-[initial]
-shape = "heap"
-height = 0.02
-length = 0.12
-centre = 0.15
-)";
+const std::string small_heap = [] {
+  std::ifstream in(DUNES_SOURCE_DIR "/tests/small_heap.toml");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}();
 
 Scene scene(const std::vector<std::string>& overrides = {}) {
   return parse_scene(small_heap + "[time]\nduration = 20.0\n", "<bmi test>", overrides);

@@ -1,0 +1,29 @@
+"""dunes: continuum sand-dune morphodynamics (minimal model) from Python.
+
+    import dunes
+    m = dunes.Model("scene.toml")          # a scene without [[flow.phase]]: Python sets the flow
+    m.update_until(60.0)                   # s
+    h = m.get_value("bed_elevation")       # NumPy view of the bed (m), no copy
+    m.set_value("u_star", 0.08)            # m/s; "flow_direction": +1, -1 or 0
+    ds = dunes.open_run("out.nc")          # the xarray Dataset of a `dunes run` output
+
+``dunes.Bmi`` is the Basic Model Interface 2.0 itself (CSDMS names, NumPy buffers).
+"""
+
+from ._dunes import Bmi, FileError, NumericalError, SceneError, fields, find_field, version
+from .model import Model, UnknownVariableError, variable_names
+from .output import open_run
+
+__all__ = [
+    "Bmi",
+    "FileError",
+    "Model",
+    "NumericalError",
+    "SceneError",
+    "UnknownVariableError",
+    "fields",
+    "find_field",
+    "open_run",
+    "variable_names",
+    "version",
+]

@@ -1,0 +1,50 @@
+"""open_run: the output of a short `dunes run` as an xarray Dataset. A run that samples its
+diagnostics only at its records takes the steps of the BMI stepped to the record times, so the
+beds agree to round-off (FFTW may plan the transforms differently in another process)."""
+
+import subprocess
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import dunes
+
+
+@pytest.fixture
+def run_output(tmp_path, heap_scene, cli):
+    out = tmp_path / "heap.nc"
+    subprocess.run(
+        [cli, "run", str(heap_scene), "-q", "-o", str(out), "--set", "time.duration=3.0",
+         "--set", "output.every=1.0", "--set", "diagnostics.every=1.0"],
+        check=True, stdout=subprocess.DEVNULL,
+    )
+    return out
+
+
+def test_open_run_reads_the_fields_and_metadata(run_output):
+    ds = dunes.open_run(run_output)
+    assert ds["h"].dims == ("time", "x") and ds.sizes["x"] == 64
+    np.testing.assert_allclose(ds["time"], [0.0, 1.0, 2.0, 3.0])  # seconds, not dates
+    assert ds["tau"].attrs["units"] == "Pa"
+    assert ds["q"].dims == ("time", "x_face")
+    assert ds.attrs["param:grid.nx"] == "64"
+    ds.close()
+
+
+def test_the_output_is_the_bmi_run(run_output, heap_scene):
+    ds = dunes.open_run(run_output, still_writing=True)
+    m = dunes.Model(heap_scene)
+    for k, t in enumerate(ds["time"].values):
+        m.update_until(t)
+        # Round-off of the 0.02 m heap: 1e-12 of its height.
+        np.testing.assert_allclose(m.get_value("h"), ds["h"][k], rtol=0.0, atol=1e-12 * 0.02)
+
+
+def test_open_run_refuses_what_is_not_a_run(tmp_path, heap_scene):
+    with pytest.raises(FileNotFoundError, match="no such file"):
+        dunes.open_run(tmp_path / "none.nc")
+    other = tmp_path / "other.nc"
+    xr.Dataset({"a": ("n", [1.0])}).to_netcdf(other)
+    with pytest.raises(ValueError, match="not a dunes output"):
+        dunes.open_run(other)
