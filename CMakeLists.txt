@@ -117,12 +117,15 @@ if(DUNES_BUILD_TESTS)
 endif()
 
 # The Python package (python/) where Debian's pybind11-dev is installed, for Debian's Python.
+# Not in sanitizer builds: an instrumented module cannot be loaded by an uninstrumented Python.
 if(NOT DEFINED Python_EXECUTABLE)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG QUIET)
-if(pybind11_FOUND)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  message(STATUS "sanitizer build: the Python package is not built")
+elseif(pybind11_FOUND)
   add_subdirectory(python)
 else()
   message(STATUS "pybind11 not found: the Python package is not built")
