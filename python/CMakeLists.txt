@@ -15,7 +15,7 @@ endforeach()
 if(DUNES_BUILD_TESTS)
   set(python_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "MPLBACKEND=Agg")
   # pytest (Debian's python3-pytest) on the built package: control, values, names, open_run on
-  # a short run's output (python/tests/; about 2 s of CPU, 5 s wall on a busy machine).
+  # a short run's output and on a file a run is still writing (python/tests/; about 3 s of CPU).
   add_test(NAME python_tests
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests)

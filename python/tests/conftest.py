@@ -4,23 +4,29 @@
 
 import os
 import shutil
-import warnings
 from pathlib import Path
 
 import pytest
 
-# Debian's netCDF4 and numpy builds differ in a struct size numpy only warns about.
-warnings.filterwarnings("ignore", message="numpy.ndarray size changed")
-
-# The scene of the C++ BMI tests; the fixture gives it 20 s.
+# The scene of the C++ BMI tests.
 SMALL_HEAP = (Path(__file__).parents[2] / "tests" / "small_heap.toml").read_text()
 
 
 @pytest.fixture
-def heap_scene(tmp_path):
-    path = tmp_path / "heap.toml"
-    path.write_text(SMALL_HEAP + "[time]\nduration = 20.0\n")
-    return path
+def make_scene(tmp_path):
+    """Writes the small heap with more TOML text to tmp_path/name; returns the path."""
+
+    def write(name, more):
+        path = tmp_path / name
+        path.write_text(SMALL_HEAP + more)
+        return path
+
+    return write
+
+
+@pytest.fixture
+def heap_scene(make_scene):
+    return make_scene("heap.toml", "[time]\nduration = 20.0\n")
 
 
 @pytest.fixture

@@ -3,6 +3,7 @@ diagnostics only at its records takes the steps of the BMI stepped to the record
 beds agree to round-off (FFTW may plan the transforms differently in another process)."""
 
 import subprocess
+import time
 
 import numpy as np
 import pytest
@@ -48,3 +49,29 @@ def test_open_run_refuses_what_is_not_a_run(tmp_path, heap_scene):
     xr.Dataset({"a": ("n", [1.0])}).to_netcdf(other)
     with pytest.raises(ValueError, match="not a dunes output"):
         dunes.open_run(other)
+
+
+def test_open_run_reads_a_file_a_run_is_still_writing(tmp_path, make_scene, cli):
+    # A long run writing a record about every second of wall time: read it while it runs,
+    # then stop it (SIGTERM ends it cleanly) and find every record read before in the file.
+    scene = make_scene(
+        "long.toml",
+        "[time]\nduration = 1.0e6\n[output]\nevery = 200.0\n[diagnostics]\nevery = 200.0\n",
+    )
+    out = tmp_path / "long.nc"
+    run = subprocess.Popen([cli, "run", str(scene), "-q", "-o", str(out)],
+                           stdout=subprocess.DEVNULL)
+    try:
+        records, deadline = 0, time.monotonic() + 60.0
+        while records < 2 and time.monotonic() < deadline:
+            time.sleep(0.2)
+            try:
+                records = dunes.open_run(out, still_writing=True).sizes["time"]
+            except (OSError, RuntimeError, ValueError):
+                pass  # no file yet, or a record was being written: read again
+        assert records >= 2 and run.poll() is None  # read while the run was writing
+    finally:
+        run.terminate()
+        status = run.wait()
+    assert status == 128 + 15
+    assert dunes.open_run(out).sizes["time"] >= records
