@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -92,6 +93,8 @@ private:
   std::vector<std::pair<std::string, std::string>> parameters_;
 };
 
+constexpr int int_limit = std::numeric_limits<int>::max();
+
 // Copies `values` into the first elements of `dest` (any numeric dtype, NumPy's casting rules)
 // and returns dest, as the BMI's getters do.
 py::array fill(py::array dest, const py::array& values) {
@@ -114,9 +117,9 @@ template <class T> std::vector<T> elements(const py::handle& src, std::size_t n,
   std::vector<T> out(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double v = a.data()[i];
-    if (std::is_same_v<T, int> && v != std::floor(v))
-      throw py::value_error(std::string(what) + "[" + std::to_string(i) + "] = " +
-                            std::to_string(v) + " is not a whole number (the variable is int)");
+    if (std::is_same_v<T, int> && (v != std::floor(v) || std::abs(v) > int_limit))
+      throw py::value_error(std::string(what) + "[" + std::to_string(i) +
+                            "] = " + std::to_string(v) + " is not a whole number of the int range");
     out[i] = static_cast<T>(v);
   }
   return out;
@@ -127,8 +130,12 @@ std::vector<int> indices(const py::handle& inds) {
   if (!a)
     throw py::type_error("inds must be an array of integers");
   std::vector<int> out(static_cast<std::size_t>(a.size()));
-  for (std::size_t k = 0; k < out.size(); ++k)
-    out[k] = static_cast<int>(std::clamp<long long>(a.data()[k], -1, 1LL << 30));
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const long long i = a.data()[k];
+    if (std::abs(i) > static_cast<long long>(int_limit))
+      throw py::index_error("index " + std::to_string(i) + " is outside the int range");
+    out[k] = static_cast<int>(i); // the BMI checks it against the variable's size
+  }
   return out;
 }
 

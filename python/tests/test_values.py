@@ -126,3 +126,11 @@ def test_bmi_information_and_grids(heap_scene):
     np.testing.assert_allclose(b.get_grid_origin(1, np.empty(2)), [0.025, 0.0])
     with pytest.raises(RuntimeError, match="not used by the grids"):
         b.get_grid_face_nodes(0, np.empty(1, dtype=np.int32))
+
+
+def test_bmi_refuses_numbers_outside_the_int_range(heap_scene):
+    b = dunes.Model(heap_scene).bmi
+    with pytest.raises(ValueError, match="int range"):
+        b.set_value("bed_surface_flow__x_direction_sign", np.array([1e20]))
+    with pytest.raises(IndexError, match="int range"):
+        b.get_value_at_indices(BED, np.empty(1), np.array([2**40]))
