@@ -83,25 +83,22 @@ def drive(nx, phases, every_tc, samples_per_tc=8):
     h = m.get_value("bed_elevation")  # a view: it follows the model
     dx, ring = m.x[1] - m.x[0], m.parameters["grid.length"]
     volume0 = h.sum() * dx
-    times, crests, in_tc, profiles, rows = [], [], [], [], []
+    crests, in_tc = [crest(m, h)[0]], [0.0]  # crest positions (m) against time (t_c)
+    profiles, rows = [], []
     t_start, tc_elapsed = 0.0, 0.0
-    x0_initial, _ = crest(m, h)
     for phase in range(phases):
         direction = 1 if phase % 2 == 0 else -1
         m.set_value("flow_direction", direction)
         t_c = time_scale(m, dune_length(m, h))
-        first = len(crests)
+        start = len(crests) - 1
         samples = max(1, int(round(every_tc * samples_per_tc)))
         for k in range(1, samples + 1):
             m.update_until(t_start + k * every_tc * t_c / samples)
-            x, _ = crest(m, h)
-            times.append(m.time)
-            crests.append(x)
+            crests.append(crest(m, h)[0])
             in_tc.append(tc_elapsed + k * every_tc / samples)
         _, height = crest(m, h)
-        shift = unwrapped(crests, ring)[-1] - unwrapped(crests, ring)[max(first - 1, 0)]
-        if first == 0:  # the first phase starts at the initial crest
-            shift = unwrapped([x0_initial] + crests, ring)[-1] - x0_initial
+        track = unwrapped(crests, ring)
+        shift = track[-1] - track[start]
         rows.append((phase + 1, direction, t_c, m.time - t_start, height, shift))
         profiles.append((m.time, h.copy()))
         t_start, tc_elapsed = m.time, tc_elapsed + every_tc
@@ -109,7 +106,7 @@ def drive(nx, phases, every_tc, samples_per_tc=8):
     return {
         "x": m.x.copy(),
         "in_tc": np.asarray(in_tc),
-        "crest": unwrapped([x0_initial] + crests, ring)[1:],
+        "crest": unwrapped(crests, ring),
         "profiles": profiles,
         "rows": rows,
         "mass_change": mass_change,
