@@ -12,6 +12,12 @@ foreach(f ${package_files})
   configure_file(${f} ${CMAKE_CURRENT_BINARY_DIR}/dunes/${name} COPYONLY)
 endforeach()
 
+# Installed where Debian's Python looks under a prefix: PREFIX/lib/python3/dist-packages/dunes.
+set(DUNES_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "Python package directory under the install prefix")
+install(TARGETS _dunes LIBRARY DESTINATION ${DUNES_PYTHON_INSTALL_DIR}/dunes)
+install(FILES ${package_files} DESTINATION ${DUNES_PYTHON_INSTALL_DIR}/dunes)
+
 if(DUNES_BUILD_TESTS)
   set(python_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "MPLBACKEND=Agg")
   # pytest (Debian's python3-pytest) on the built package: control, values, names, open_run on

@@ -23,11 +23,12 @@ add_test(NAME plot_scripts
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_scripts.sh $<TARGET_FILE:dunes> ${PROJECT_SOURCE_DIR})
 
 # The installed package: `cmake --install` into a temporary prefix, then a project outside the
-# tree finds it with find_package(dunes) and runs a scene through the BMI (about 20 s).
+# tree finds it with find_package(dunes) and runs a scene through the BMI, and the installed
+# Python package (where the build has one) runs it from Python (about 20 s).
 add_test(NAME install_consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/check_install.sh ${CMAKE_COMMAND}
           ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER} ${CMAKE_GENERATOR} "${CMAKE_BUILD_TYPE}"
-          "${CMAKE_CXX_FLAGS}")
+          "${CMAKE_CXX_FLAGS}" $<IF:$<TARGET_EXISTS:_dunes>,1,0>)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 
 # docs/parameters.md against the tables it is generated from (dunes config --markdown; < 1 s).

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Installs a dunes build tree into a temporary prefix, checks the installed CLI, then configures
 # and builds tests/install_consumer against that prefix with find_package(dunes) and runs it.
-# Usage: check_install.sh CMAKE BUILD_DIR CXX_COMPILER GENERATOR BUILD_TYPE CXX_FLAGS
-# (the consumer is built like the library, e.g. with its sanitizers)
+# Usage: check_install.sh CMAKE BUILD_DIR CXX_COMPILER GENERATOR BUILD_TYPE CXX_FLAGS [PYTHON]
+# (the consumer is built like the library, e.g. with its sanitizers; PYTHON = 1: the build has
+# the Python package, which must then run from the prefix too)
 set -euo pipefail
-cmake="$1" build="$2" cxx="$3" generator="$4" build_type="$5" cxx_flags="$6"
+cmake="$1" build="$2" cxx="$3" generator="$4" build_type="$5" cxx_flags="$6" python="${7:-0}"
 here="$(cd "$(dirname "$0")" && pwd)"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
@@ -19,3 +20,10 @@ trap 'rm -rf "$tmp"' EXIT
 }
 "$cmake" --build "$tmp/consumer" -j 2
 "$tmp/consumer/consumer" "$here/scene.toml"
+# The Python package, where the build has one: importable from the prefix alone.
+python_dir="$tmp/prefix/lib/python3/dist-packages"
+if [ "$python" = 1 ]; then
+  PYTHONPATH="$python_dir" /usr/bin/python3 -c "import sys, dunes; m = dunes.Model(sys.argv[1]); \
+m.update(); assert m.time > 0 and dunes.__file__.startswith(sys.argv[2]); print('python', m.time)" \
+    "$here/scene.toml" "$python_dir"
+fi
