@@ -66,6 +66,7 @@ add_library(dunes_core
   src/run.cpp
   src/bmi.cpp
   src/check.cpp
+  src/reference_docs.cpp
   src/diagnostics/shape.cpp
   src/diagnostics/steady.cpp
   src/diagnostics/static_fraction.cpp
@@ -79,7 +80,8 @@ target_include_directories(dunes_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(dunes_core PUBLIC cxx_std_20) # the public headers use C++20
-set_target_properties(dunes_core PROPERTIES EXPORT_NAME core) # dunes::core, as in the build tree
+# dunes::core, as in the build tree; position independent, to link into the Python module too.
+set_target_properties(dunes_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(dunes_core
   PUBLIC Eigen3::Eigen
   PRIVATE PkgConfig::FFTW3 netCDF::netcdf tomlplusplus::tomlplusplus SUNDIALS::arkode_shared
@@ -88,6 +90,7 @@ target_compile_options(dunes_core PRIVATE ${DUNES_WARNINGS})
 
 add_executable(dunes src/cli/main.cpp)
 target_link_libraries(dunes PRIVATE dunes_core CLI11::CLI11)
+target_sources(dunes PRIVATE src/cli/config_command.cpp) # dunes config
 target_compile_options(dunes PRIVATE ${DUNES_WARNINGS})
 
 # Install: the CLI, the library, the public headers and the CMake package `dunes` (dunes::core);
@@ -114,6 +117,21 @@ if(DUNES_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
   add_subdirectory(validation)
+endif()
+
+# The Python package (python/) where Debian's pybind11-dev is installed, for Debian's Python.
+# Not in sanitizer builds: an instrumented module cannot be loaded by an uninstrumented Python.
+if(NOT DEFINED Python_EXECUTABLE)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  message(STATUS "sanitizer build: the Python package is not built")
+elseif(pybind11_FOUND)
+  add_subdirectory(python)
+else()
+  message(STATUS "pybind11 not found: the Python package is not built")
 endif()
 
 if(DUNES_BUILD_BENCH)
