@@ -117,12 +117,10 @@ TEST(Determinism, RepeatedRunsInOneProcessAreBitwiseIdentical) {
   }
 }
 
-// Disabled: the shear kernels plan their transforms with FFTW_MEASURE (src/physics/shear.cpp,
-// shear2d.cpp), which picks among algorithms by timing them, so two processes may round
-// differently: h differs by about 1e-16 m and tau by 1e-11 Pa after one second of a profile
-// run. Planning with FFTW_ESTIMATE makes these runs identical. Run it with
-// --gtest_also_run_disabled_tests.
-TEST(Determinism, DISABLED_RepeatedRunsOfTheCommandLineAreBitwiseIdentical) {
+// Separate processes: the shear kernels plan their transforms with FFTW_ESTIMATE, since
+// FFTW_MEASURE picks among algorithms by timing them and two processes then round differently
+// (h by about 1e-16 m, tau by 1e-11 Pa after one second of a profile run).
+TEST(Determinism, RepeatedRunsOfTheCommandLineAreBitwiseIdentical) {
   const auto dir = test::scratch_dir("dunes_determinism_test");
   for (const auto& f : fidelities) {
     SCOPED_TRACE(f.name);

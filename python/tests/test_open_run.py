@@ -1,6 +1,6 @@
 """open_run: the output of a short `dunes run` as an xarray Dataset. A run that samples its
 diagnostics only at its records takes the steps of the BMI stepped to the record times, so the
-beds agree to round-off (FFTW may plan the transforms differently in another process)."""
+beds agree to the last bit (the transforms are planned the same way in every process)."""
 
 import subprocess
 import time
@@ -38,8 +38,7 @@ def test_the_output_is_the_bmi_run(run_output, heap_scene):
     m = dunes.Model(heap_scene)
     for k, t in enumerate(ds["time"].values):
         m.update_until(t)
-        # Round-off of the 0.02 m heap: 1e-12 of its height.
-        np.testing.assert_allclose(m.get_value("h"), ds["h"][k], rtol=0.0, atol=1e-12 * 0.02)
+        np.testing.assert_array_equal(m.get_value("h"), ds["h"][k])
 
 
 def test_open_run_refuses_what_is_not_a_run(tmp_path, heap_scene):

@@ -20,9 +20,10 @@ class ShearKernel {
 public:
   // `rows` slices of nx cells of size dx (m); `periodic` false pads each row to at least 2 nx
   // (a power of two). `measure_plans` lets FFTW time candidate algorithms (slower to plan,
-  // faster to run).
+  // maybe faster to run), but the algorithm it picks, and so the round-off, can differ from one
+  // process to the next; the default estimated plans make every run bitwise reproducible.
   ShearKernel(std::size_t nx, double dx, bool periodic, double A, double B, std::size_t rows = 1,
-              bool measure_plans = true);
+              bool measure_plans = false);
   ~ShearKernel();
   ShearKernel(const ShearKernel&) = delete;
   ShearKernel& operator=(const ShearKernel&) = delete;

@@ -25,8 +25,9 @@ ShearSymbol geometrical_symbol(double kx, double ky, double A, double B);
 class ShearKernel2D {
 public:
   // The symbol is evaluated once per mode here (kx >= 0: the real transform's half spectrum).
+  // `measure_plans`: as for ShearKernel (estimated plans by default, for reproducible runs).
   ShearKernel2D(std::size_t nx, std::size_t ny, double dx, double dy, bool periodic_x,
-                const ShearSymbolFunction& symbol, bool measure_plans = true);
+                const ShearSymbolFunction& symbol, bool measure_plans = false);
   ~ShearKernel2D();
   ShearKernel2D(const ShearKernel2D&) = delete;
   ShearKernel2D& operator=(const ShearKernel2D&) = delete;
