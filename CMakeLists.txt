@@ -72,6 +72,11 @@ add_library(dunes_core
   src/diagnostics/tracker.cpp
   src/diagnostics/central_slice.cpp
   src/diagnostics/horns.cpp
+  src/sweep/spec.cpp
+  src/sweep/member.cpp
+  src/sweep/index.cpp
+  src/sweep/wisdom.cpp
+  src/sweep/workers.cpp
 )
 add_library(dunes::core ALIAS dunes_core)
 target_include_directories(dunes_core PUBLIC
@@ -84,7 +89,7 @@ target_link_libraries(dunes_core
   PRIVATE PkgConfig::FFTW3 netCDF::netcdf tomlplusplus::tomlplusplus)
 target_compile_options(dunes_core PRIVATE ${DUNES_WARNINGS})
 
-add_executable(dunes src/cli/main.cpp)
+add_executable(dunes src/cli/main.cpp src/cli/sweep_command.cpp)
 target_link_libraries(dunes PRIVATE dunes_core CLI11::CLI11)
 target_compile_options(dunes PRIVATE ${DUNES_WARNINGS})
 

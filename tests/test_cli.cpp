@@ -1,6 +1,8 @@
 // The dunes command line, run as a user would: exit codes, messages and files.
 #include <gtest/gtest.h>
 
+#include "cli_runner.hpp"
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,21 +14,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string output; // stdout and stderr
-};
-
+using Result = dunes::testing::CliResult;
 Result run(const std::string& args) {
-  const std::string command = std::string(DUNES_CLI) + " " + args + " 2>&1";
-  Result r{0, ""};
-  FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe))
-    r.output += buffer;
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+  return dunes::testing::run_cli(args);
 }
 
 fs::path scratch() {

@@ -2,6 +2,7 @@
 // Wiring of one run: scene -> initial bed -> model -> simulation with its output writer and
 // progress. The CLI, tests and benchmarks use these; the physics knows nothing of them.
 #include <csignal>
+#include <limits>
 #include <string>
 
 #include "dunes/diagnostics/tracker.hpp"
@@ -48,6 +49,18 @@ SimulationSettings simulation_settings(const SceneParams& p);
 double sand_volume(std::span<const double> h, std::span<const double> floor, double dx);
 
 RunSummary run_scene(const Scene& scene, const RunOptions& options);
+
+// Development (the first phase) and reversal (the first later phase against its flow), as T/t_c
+// of each, T_rev/T_dev, and the same from the horn length; NaN where a phase is absent or never
+// became steady.
+struct CycleTimes {
+  double dev = std::numeric_limits<double>::quiet_NaN();
+  double rev = std::numeric_limits<double>::quiet_NaN();
+  double rev_over_dev = std::numeric_limits<double>::quiet_NaN(); // T_rev / T_dev (s / s)
+  double dev_horns = std::numeric_limits<double>::quiet_NaN();
+  double rev_horns = std::numeric_limits<double>::quiet_NaN();
+};
+CycleTimes cycle_times(const RunSummary& s);
 
 // What `dunes check` prints: the effective parameters and the derived scales.
 std::string describe_scene(const Scene& scene);

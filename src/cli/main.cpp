@@ -15,6 +15,7 @@
 #include "dunes/run.hpp"
 #include "dunes/simulation.hpp"
 #include "dunes/version.hpp"
+#include "sweep_command.hpp"
 
 namespace {
 
@@ -38,30 +39,6 @@ std::string joined(int argc, char** argv) {
 
 const char* direction_name(int d) {
   return d > 0 ? "+x" : d < 0 ? "-x" : "stopped";
-}
-
-// Development (the first phase) and reversal (the first later phase against it), as T/t_c.
-struct Cycle {
-  double dev = NAN, rev = NAN, dev_horns = NAN, rev_horns = NAN;
-};
-Cycle cycle_of(const dunes::RunSummary& s) {
-  Cycle c;
-  const auto& ph = s.phases;
-  if (ph.empty())
-    return c;
-  auto T = [&](std::size_t k) { return ph[k].steady ? ph[k].development_time / ph[k].t_c : NAN; };
-  auto horns = [&](std::size_t k) {
-    return k < s.horn_development_times.size() ? s.horn_development_times[k] / ph[k].t_c : NAN;
-  };
-  c.dev = T(0);
-  c.dev_horns = horns(0);
-  for (std::size_t k = 1; k < ph.size(); ++k)
-    if (ph[k].direction == -ph[0].direction && ph[k].direction != 0) {
-      c.rev = T(k);
-      c.rev_horns = horns(k);
-      break;
-    }
-  return c;
 }
 
 void print_phases(const std::vector<dunes::PhaseSummary>& phases) {
@@ -94,7 +71,7 @@ void print_summary(const dunes::RunSummary& s) {
   std::printf("run finished: t = %.6g s, %ld steps, %.2f s wall\n", s.end_time, s.steps,
               s.wall_seconds);
   print_phases(s.phases);
-  const Cycle c = cycle_of(s);
+  const dunes::CycleTimes c = dunes::cycle_times(s);
   if (!std::isnan(c.dev_horns) || !std::isnan(c.rev_horns))
     std::printf("from the horn length: T_dev/t_c = %.3f, T_rev/t_c = %.3f\n", c.dev_horns,
                 c.rev_horns);
@@ -129,7 +106,7 @@ int run_compare(const std::string& scene_2d, const std::string& scene_3d,
     std::string out = dir + "/" + r.label + ".nc";
     std::replace(out.begin(), out.end(), ' ', '_');
     const dunes::RunSummary s = dunes::run_scene(scene, {out, true, command, false});
-    const Cycle c = cycle_of(s);
+    const dunes::CycleTimes c = dunes::cycle_times(s);
     std::printf("%-11s %10.4g %10.4g %12.4g %15.4g %15.4g %8zu %10ld %12.2f\n", r.label, c.dev,
                 c.rev, c.rev / c.dev, c.dev_horns, c.rev_horns, s.cells, s.steps, s.wall_seconds);
     std::fflush(stdout);
@@ -168,6 +145,9 @@ int main(int argc, char** argv) {
   compare->add_option("--set", overrides, "override a parameter in every run (repeatable)");
   compare->add_option("-o,--output-dir", compare_dir, "directory of the three outputs");
 
+  dunes::cli::SweepOptions sweep_options;
+  auto* sweep = dunes::cli::add_sweep_command(app, sweep_options);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -175,6 +155,8 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : exit_bad_input;
   }
 
+  if (*sweep)
+    return dunes::cli::run_sweep_command(sweep_options, argc, argv);
   try {
     if (*compare)
       return run_compare(scene_path, scene_3d, overrides, compare_dir, joined(argc, argv));
