@@ -11,6 +11,7 @@ include(GNUInstallDirs)
 option(DUNES_WERROR "Treat compiler warnings as errors" OFF)
 option(DUNES_BUILD_TESTS "Build the test suite" ON)
 option(DUNES_BUILD_BENCH "Build the benchmarks" ON)
+option(DUNES_MPI "Build dunes-mpi, the MPI sweep runner, when Open MPI is found" ON)
 
 # Every dependency is a Debian package (see scripts/setup).
 find_package(Eigen3 REQUIRED)
@@ -92,6 +93,19 @@ target_compile_options(dunes_core PRIVATE ${DUNES_WARNINGS})
 add_executable(dunes src/cli/main.cpp src/cli/sweep_command.cpp)
 target_link_libraries(dunes PRIVATE dunes_core CLI11::CLI11)
 target_compile_options(dunes PRIVATE ${DUNES_WARNINGS})
+
+# MPI sweeps: a separate executable, so that `dunes` needs neither MPI nor mpirun; `dunes sweep`
+# under mpirun execs it (src/cli/sweep_mpi.cpp).
+if(DUNES_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
+if(MPI_CXX_FOUND)
+  add_executable(dunes-mpi src/cli/sweep_mpi.cpp src/cli/sweep_command.cpp)
+  target_link_libraries(dunes-mpi PRIVATE dunes_core CLI11::CLI11 MPI::MPI_CXX)
+  target_compile_options(dunes-mpi PRIVATE ${DUNES_WARNINGS})
+  install(TARGETS dunes-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  add_dependencies(dunes dunes-mpi) # the command it execs is always built beside it
+endif()
 
 # Install: the CLI, the library, the public headers and the CMake package `dunes` (dunes::core);
 # dunesConfig.cmake finds the dependencies the installed static library links with.

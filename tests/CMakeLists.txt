@@ -29,3 +29,13 @@ add_test(NAME install_consumer
           ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER} ${CMAKE_GENERATOR} "${CMAKE_BUILD_TYPE}"
           "${CMAKE_CXX_FLAGS}")
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+
+# The same small sweep on two worker processes and under `mpirun -n 2`: equal indexes, the
+# numbers bitwise (wall times aside); about 10 s.
+if(TARGET dunes-mpi)
+  find_program(DUNES_MPIEXEC NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+  add_test(NAME sweep_mpi
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_mpi.sh $<TARGET_FILE:dunes> ${DUNES_MPIEXEC}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sweep_mpi PROPERTIES TIMEOUT 120)
+endif()

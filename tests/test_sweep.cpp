@@ -1,5 +1,5 @@
 // Sweeps: sweep files and their checks, product and zip expansion, the members' runs on worker
-// processes, the index, resuming and a failed member. Tiny scenes (128 cells, under a second).
+// processes, the index, resuming and a failed member, on tests/sweeps/tiny_cycle.toml (0.3 s).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,33 +19,11 @@ using namespace dunes::sweep;
 
 namespace {
 
-// Develops to steady and reverses to steady in about 0.3 s.
-const char* tiny_scene = R"(
-[grid]
-nx = 128
-length = 1.0
-[flow]
-u_star = 0.1
-[initial]
-height = 0.01
-length = 0.1
-[[flow.phase]]
-direction = 1
-steady = true
-max_duration = 80.0
-[[flow.phase]]
-direction = -1
-steady = true
-max_duration = 80.0
-[output]
-every = 2
-)";
-
 fs::path scratch(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / "dunes_sweep_test" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
-  std::ofstream(dir / "tiny.toml") << tiny_scene;
+  fs::copy_file(fs::path(DUNES_SOURCE_DIR) / "tests/sweeps/tiny_cycle.toml", dir / "tiny.toml");
   return dir;
 }
 
