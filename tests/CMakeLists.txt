@@ -30,6 +30,10 @@ add_test(NAME install_consumer
           "${CMAKE_CXX_FLAGS}")
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 
+# The map of a small sweep's index (scripts/plot_sweep.py); about 5 s.
+add_test(NAME plot_sweep
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_sweep.sh $<TARGET_FILE:dunes> ${PROJECT_SOURCE_DIR})
+
 # The same small sweep on two worker processes and under `mpirun -n 2`: equal indexes, the
 # numbers bitwise (wall times aside); about 10 s.
 if(TARGET dunes-mpi)

@@ -272,3 +272,21 @@ TEST(SweepRun, OutputsOfOtherParametersAreNotTakenForMembers) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("made with other parameters"), std::string::npos) << r.output;
 }
+
+TEST(SweepRun, CommandLineSetReachesEveryWorker) {
+  const auto dir = scratch("cli_set");
+  std::ofstream(dir / "sweep.toml") << "scene = \"tiny.toml\"\n[[axis]]\nkey = "
+                                       "\"flow.u_star\"\nvalues = [0.1, 0.12]\n";
+  const auto r = run_cli("sweep " + (dir / "sweep.toml").string() + " -o " +
+                         (dir / "out").string() + " -j 2 --set time.max_steps=3");
+  EXPECT_EQ(r.status, 3) << r.output;
+  const std::string csv = read(dir / "out/index.csv");
+  EXPECT_NE(csv.find("0,0.1,failed,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("1,0.12,failed,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("time.max_steps = 3"), std::string::npos) << csv;
+  const auto bad = run_cli("sweep " + (dir / "sweep.toml").string() + " --set grid.nx=3");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("[grid] nx = 3: out of range; allowed: an integer in"),
+            std::string::npos)
+      << bad.output;
+}

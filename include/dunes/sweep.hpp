@@ -27,7 +27,8 @@ struct Spec {
   std::string scene_path; // the base scene, resolved against the sweep file's directory
   std::string output_dir; // relative paths are relative to the working directory
   Combine combine = Combine::product;
-  std::vector<std::string> fixed; // "section.key=value" applied to every member first
+  std::vector<std::string> fixed;        // "section.key=value" applied to every member first
+  std::vector<std::string> command_sets; // `--set` of the command line, after `fixed`
   std::vector<Axis> axes;
 };
 

@@ -48,6 +48,8 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& o) {
       ->check(CLI::Range(1u, 1024u));
   sweep->add_option("-o,--output-dir", o.output_dir,
                     "directory of the members and the index (default: the file's output_dir)");
+  sweep->add_option("--set", o.overrides,
+                    "override a parameter of every member: section.key=value (repeatable)");
   auto* shard = sweep->add_option("--shard", o.shard,
                                   "run members i with i % N == K only (K/N; for job arrays)");
   auto* member = sweep->add_option("--member", o.member, "run member I only, in this process")
@@ -64,6 +66,7 @@ SweepPlan plan_sweep(const SweepOptions& o) {
   plan.spec = sweep::load_sweep(o.file);
   if (!o.output_dir.empty())
     plan.spec.output_dir = o.output_dir;
+  plan.spec.command_sets = o.overrides;
   plan.members = sweep::expand(plan.spec);
   sweep::check_members(plan.spec, plan.members);
   const std::size_t n = plan.members.size();

@@ -12,7 +12,8 @@ namespace dunes::cli {
 
 struct SweepOptions {
   std::string file;
-  std::string output_dir; // empty: the sweep file's output_dir
+  std::string output_dir;             // empty: the sweep file's output_dir
+  std::vector<std::string> overrides; // --set for every member
   unsigned jobs = 1;
   std::string shard; // "K/N", 0 <= K < N
   long member = -1;  // run this member only, in this process

@@ -118,8 +118,9 @@ void write_netcdf(const std::string& path, const Spec& spec, const std::vector<M
   file.put_attribute(nc::global, "scene_file", spec.scene_path);
   file.put_attribute(nc::global, "combine", spec.combine == Combine::zip ? "zip" : "product");
   std::string fixed;
-  for (const auto& f : spec.fixed)
-    fixed += (fixed.empty() ? "" : " ") + f;
+  for (const auto& list : {spec.fixed, spec.command_sets})
+    for (const auto& f : list)
+      fixed += (fixed.empty() ? "" : " ") + f;
   file.put_attribute(nc::global, "fixed_overrides", fixed);
   file.end_definitions();
 

@@ -289,6 +289,8 @@ std::vector<Member> expand(const Spec& spec) {
     Member& member = members[m];
     member.index = m;
     member.overrides = spec.fixed;
+    member.overrides.insert(member.overrides.end(), spec.command_sets.begin(),
+                            spec.command_sets.end());
     // Point of each axis: the mixed-radix digits of m, the last axis the fastest.
     std::vector<std::size_t> point(spec.axes.size(), m);
     if (spec.combine == Combine::product) {

@@ -45,7 +45,11 @@ void prepare_wisdom(const Spec& spec, const std::vector<Member>& members) {
                       m.slices.full_shear)
              .second)
       continue;
-    const SlicedModel model(m, initial_bed(scene).floor);
+    try {
+      const SlicedModel model(m, initial_bed(scene).floor);
+    } catch (const std::exception&) {
+      // e.g. an unreadable initial profile: the member's own run fails and is recorded.
+    }
   }
   fs::create_directories(spec.output_dir);
   // Written aside and renamed, so that shards starting together never read half a file.

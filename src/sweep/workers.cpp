@@ -27,6 +27,8 @@ pid_t launch(const Spec& spec, std::size_t index, std::size_t members,
   const std::string member = std::to_string(index);
   std::vector<std::string> args{executable, "sweep",        spec.path,      "--member",
                                 member,     "--output-dir", spec.output_dir};
+  for (const auto& set : spec.command_sets)
+    args.insert(args.end(), {"--set", set});
   std::vector<char*> argv;
   for (auto& a : args)
     argv.push_back(a.data());
