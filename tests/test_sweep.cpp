@@ -53,7 +53,7 @@ std::string read(const fs::path& p) {
 TEST(SweepFile, ProductVariesTheLastAxisFastest) {
   const auto dir = scratch("product");
   const Spec spec = parsed(dir, R"(scene = "tiny.toml"
-set = ["grid.nx=64"]
+set = ["grid.nx = 64"]
 [[axis]]
 key = "flow.u_star"
 values = [0.08, 0.1]

@@ -189,6 +189,12 @@ int run_sweep_command(const SweepOptions& o, int argc, char** argv) {
   } catch (const nc::Error& e) {
     std::fprintf(stderr, "dunes: error: %s\n", e.what());
     return exit_bad_input;
+  } catch (const std::filesystem::filesystem_error& e) { // e.g. an output directory not writable
+    std::fprintf(stderr, "dunes: error: %s\n", e.what());
+    return exit_bad_input;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dunes: the sweep failed: %s\n", e.what());
+    return exit_run_failed;
   }
 }
 

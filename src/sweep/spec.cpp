@@ -246,11 +246,17 @@ Spec parse_sweep(const std::string& text, const std::string& path) {
       fail(at(path, *set), "set must be an array of \"section.key=value\" strings");
     for (const auto& item : *list) {
       auto* s = item.as_string();
-      const std::string assignment = s ? std::string(s->get()) : "";
-      const auto eq = assignment.find('=');
+      const std::string written_set = s ? std::string(s->get()) : "";
+      const auto eq = written_set.find('=');
       if (eq == std::string::npos)
         fail(at(path, item), "set: expected \"section.key=value\"");
-      swept_parameter(assignment.substr(0, eq), at(path, item));
+      auto trimmed = [](std::string t) {
+        t.erase(0, t.find_first_not_of(' '));
+        return t.erase(t.find_last_not_of(' ') + 1);
+      };
+      const std::string key = trimmed(written_set.substr(0, eq));
+      const std::string assignment = key + "=" + trimmed(written_set.substr(eq + 1));
+      swept_parameter(key, at(path, item));
       check_value(scene_text, spec.scene_path, assignment, at(path, item));
       spec.fixed.push_back(assignment);
     }
