@@ -68,19 +68,22 @@ SweepPlan plan_sweep(const SweepOptions& o) {
     plan.spec.output_dir = o.output_dir;
   plan.spec.command_sets = o.overrides;
   plan.members = sweep::expand(plan.spec);
-  sweep::check_members(plan.spec, plan.members);
   const std::size_t n = plan.members.size();
   if (o.member >= 0) {
     if (static_cast<std::size_t>(o.member) >= n)
       throw SceneError("--member " + std::to_string(o.member) + ": " + o.file +
                        " has members 0 to " + std::to_string(n - 1));
     plan.selection = {static_cast<std::size_t>(o.member)};
+    // A worker checks its own member; the sweep that started it has checked them all.
+    sweep::check_members(plan.spec, {plan.members[plan.selection.front()]});
+    return plan;
   } else if (!o.shard.empty()) {
     const auto [k, count] = parse_shard(o.shard);
     plan.selection = sweep::shard(n, k, count);
   } else {
     plan.selection = sweep::shard(n, 0, 1);
   }
+  sweep::check_members(plan.spec, plan.members);
   return plan;
 }
 
@@ -142,7 +145,12 @@ const volatile std::sig_atomic_t& install_stop_handlers() {
 
 int run_sweep_command(const SweepOptions& o, int argc, char** argv) {
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
-  if (mpi_world_size() > 1 && o.member < 0 && !o.gather) {
+  if (mpi_world_size() > 1 && (o.member >= 0 || o.gather)) {
+    std::fprintf(stderr, "dunes: error: --member and --gather would run on every MPI rank at "
+                         "once; run them without mpirun\n");
+    return exit_bad_input;
+  }
+  if (mpi_world_size() > 1) {
     // Under mpirun: the MPI build of the same command spreads the members over the ranks.
     std::string mpi = (std::filesystem::path(self).parent_path() / "dunes-mpi").string();
     std::vector<char*> args{mpi.data()};
