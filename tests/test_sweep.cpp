@@ -152,6 +152,13 @@ values = [0.1]
             std::string::npos);
   EXPECT_NE(refusal(dir, "[[axis]]\nkey = \"flow.u_star\"\nvalues = [0.1]\n").find("scene"),
             std::string::npos);
+  const std::string axis = "[[axis]]\nkey = \"flow.u_star\"\nvalues = [0.1]\n";
+  EXPECT_NE(refusal(dir, "scene = \"tiny.toml\"\ncombine = \"all\"\n" + axis)
+                .find(file + ":2:11: combine = \"all\": allowed: \"product\" or \"zip\""),
+            std::string::npos);
+  EXPECT_NE(refusal(dir, "scene = \"tiny.toml\"\noutput_dir = 3\n" + axis)
+                .find(file + ":2:14: output_dir must be a string"),
+            std::string::npos);
   EXPECT_NE(refusal(dir, "scene = \"tiny.toml\"\n").find("at least one [[axis]]"),
             std::string::npos);
   const std::string fixed =

@@ -70,6 +70,17 @@ void check_value(const std::string& scene_text, const std::string& scene_path,
   }
 }
 
+// An optional string key: its value, `fallback` when absent; refused when not a string.
+std::string text_or(const toml::table& table, const char* key, const std::string& fallback,
+                    const std::string& path) {
+  const toml::node* node = table.get(key);
+  if (!node)
+    return fallback;
+  if (auto* s = node->as_string())
+    return std::string(s->get());
+  fail(at(path, *node), std::string(key) + " must be a string");
+}
+
 double number(const toml::node& node, const std::string& where) {
   if (auto* i = node.as_integer())
     return static_cast<double>(i->get());
@@ -103,7 +114,7 @@ std::vector<std::vector<std::string>> range_points(const toml::table& axis,
   const auto* count = count_node ? count_node->as_integer() : nullptr;
   if (!count || count->get() < 1 || count->get() > 100000)
     fail(count_node ? at(path, *count_node) : where, "count must be an integer in [1, 100000]");
-  const std::string spacing = axis["spacing"].value_or(std::string("linear"));
+  const std::string spacing = text_or(axis, "spacing", "linear", path);
   if (spacing != "linear" && spacing != "log")
     fail(at(path, *axis.get("spacing")),
          "spacing = \"" + spacing + "\": allowed: \"linear\" or \"log\"");
@@ -224,22 +235,20 @@ Spec parse_sweep(const std::string& text, const std::string& path) {
 
   Spec spec;
   spec.path = path;
-  auto* scene = table.get_as<std::string>("scene");
-  if (!scene)
+  const std::string scene = text_or(table, "scene", "", path);
+  if (scene.empty())
     fail(path + ": ", "scene = \"PATH\" (the base scene, relative to the sweep file) is missing");
-  spec.scene_path = (std::filesystem::path(path).parent_path() / scene->get()).lexically_normal();
+  spec.scene_path = (std::filesystem::path(path).parent_path() / scene).lexically_normal();
   const std::string scene_text = read_file(spec.scene_path);
   parse_scene(scene_text, spec.scene_path); // the base scene itself must be sound
 
-  spec.output_dir =
-      table["output_dir"].value_or("out/sweeps/" + std::filesystem::path(path).stem().string());
-  if (auto* combine = table.get("combine")) {
-    const std::string c = combine->value_or(std::string());
-    if (c != "product" && c != "zip")
-      fail(at(path, *combine), "combine = " + written(*combine, at(path, *combine)) +
-                                   ": allowed: \"product\" or \"zip\"");
-    spec.combine = c == "zip" ? Combine::zip : Combine::product;
-  }
+  spec.output_dir = text_or(table, "output_dir",
+                            "out/sweeps/" + std::filesystem::path(path).stem().string(), path);
+  const std::string combine = text_or(table, "combine", "product", path);
+  if (combine != "product" && combine != "zip")
+    fail(at(path, *table.get("combine")),
+         "combine = \"" + combine + "\": allowed: \"product\" or \"zip\"");
+  spec.combine = combine == "zip" ? Combine::zip : Combine::product;
   if (auto* set = table.get("set")) {
     auto* list = set->as_array();
     if (!list)
