@@ -40,3 +40,17 @@ endif()
 # docs/parameters.md against the tables it is generated from (dunes config --markdown; < 1 s).
 add_test(NAME docs_parameters
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_parameters.sh $<TARGET_FILE:dunes> ${PROJECT_SOURCE_DIR})
+
+# The map of a small sweep's index (scripts/plot_sweep.py); about 5 s.
+add_test(NAME plot_sweep
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_sweep.sh $<TARGET_FILE:dunes> ${PROJECT_SOURCE_DIR})
+
+# The same small sweep on two worker processes and under `mpirun -n 2`: equal indexes, the
+# numbers bitwise (wall times aside); about 10 s.
+if(TARGET dunes-mpi)
+  find_program(DUNES_MPIEXEC NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+  add_test(NAME sweep_mpi
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_mpi.sh $<TARGET_FILE:dunes> ${DUNES_MPIEXEC}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sweep_mpi PROPERTIES TIMEOUT 120)
+endif()
