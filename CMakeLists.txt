@@ -78,7 +78,6 @@ add_library(dunes_core
   src/sweep/spec.cpp
   src/sweep/member.cpp
   src/sweep/index.cpp
-  src/sweep/wisdom.cpp
   src/sweep/workers.cpp
 )
 add_library(dunes::core ALIAS dunes_core)

@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
 # A sweep of four tiny members (one of them fails) run on two worker processes and under
 # `mpirun -n 2`: the two indexes must be equal, every number bitwise, the wall times aside.
-# Both use the first run's FFTW wisdom, i.e. the same transform plans (configs/sweeps/README.md).
 # Usage: tests/sweep_mpi.sh DUNES_CLI MPIRUN SOURCE_DIR
 set -euo pipefail
 dunes="$1"
@@ -16,7 +15,6 @@ status=0
 [ "$status" -eq 3 ] || { cat "$dir/workers.log"; echo "workers: exit $status, expected 3"; exit 1; }
 
 mkdir "$dir/mpi"
-cp "$dir/workers/fftw.wisdom" "$dir/mpi/"
 flags=(--oversubscribe)
 [ "$(id -u)" -ne 0 ] || flags+=(--allow-run-as-root)
 status=0

@@ -209,3 +209,19 @@ TEST(Scene, TheSizeNotGivenFollowsFromTheMassOrVolume) {
   EXPECT_DOUBLE_EQ(c.radius, 0.01);
   EXPECT_NEAR(c.height, 3e-6 / (std::numbers::pi * 1e-4), 1e-15);
 }
+
+TEST(Scene, AccuracyPresetsSetTheResolutionFromTheSaturationLength) {
+  // The flume's 6 m ring, L_sat = 4.4 L_drag = 12.65 mm: at least 2, 4, 8 cells per L_sat, as
+  // the next power of two.
+  const std::pair<const char*, std::size_t> presets[] = {
+      {"fast", 1024}, {"balanced", 2048}, {"accurate", 4096}};
+  for (const auto& [name, nx] : presets) {
+    const Scene s = parse_scene("[grid]\nlength = 6.0\naccuracy = \"" + std::string(name) + "\"\n",
+                                "preset.toml");
+    EXPECT_EQ(s.params.model.grid.nx, nx) << name;
+  }
+  EXPECT_EQ(parse_scene("", "custom.toml").params.model.grid.nx, 4096u); // custom: nx as given
+  const std::string both = error_of("[grid]\nnx = 512\naccuracy = \"fast\"\n");
+  EXPECT_MENTIONS(both, "grid.accuracy");
+  EXPECT_MENTIONS(both, "give one or the other");
+}

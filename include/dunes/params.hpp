@@ -19,10 +19,14 @@ enum class FullShearKernel { geometrical, weng };
 enum class Integrator { ssp_rk3, heun_euler, bogacki_shampine, dormand_prince };
 enum class InitialShape { flat, heap, gaussian, sinusoid, file, cone, gaussian_hill };
 
+// Resolution presets: cells per saturation length, 2, 4 or 8 (bench/accuracy_trade.py).
+enum class Accuracy { custom, fast, balanced, accurate };
+
 struct GridParams {
   std::size_t nx = 4096;
   double length = 6.0; // m
   Boundary boundary = Boundary::periodic;
+  Accuracy accuracy = Accuracy::custom; // a preset sets nx from L_sat
 };
 
 enum class Coupling { none, linear, flux_proportional };

@@ -106,12 +106,6 @@ std::vector<std::size_t> shard(std::size_t members, std::size_t k, std::size_t n
 void write_index(const Spec& spec, const std::vector<Member>& members,
                  const std::vector<Result>& results);
 
-// FFTW plans measured once per transform size and shared through DIR/fftw.wisdom, so that every
-// worker, shard or rank transforms alike and members are bitwise reproducible whichever way the
-// sweep is run. prepare_wisdom plans every member's model in this process and saves the wisdom
-// (if the file is not there yet); load_wisdom reads it (no-op if absent).
-void prepare_wisdom(const Spec& spec, const std::vector<Member>& members);
-void load_wisdom(const Spec& spec);
 
 // Runs the members listed (indices into `members`) on `jobs` worker processes, each
 // `executable sweep SWEEP --member I -o DIR`, its output in DIR/member_NNNN.log. Returns when all

@@ -167,7 +167,7 @@ int run_sweep_command(const SweepOptions& o, int argc, char** argv) {
   try {
     const SweepPlan plan = plan_sweep(o);
     const auto& stop = install_stop_handlers();
-    sweep::prepare_wisdom(plan.spec, plan.members);
+    std::filesystem::create_directories(plan.spec.output_dir); // members and logs go there
     if (o.member >= 0) { // a worker, or one member run by hand
       const auto& member = plan.members[static_cast<std::size_t>(o.member)];
       const sweep::Result r = sweep::run_member(plan.spec, member, plan.members.size(), &stop);

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 #include "dunes/io/netcdf.hpp"
 #include "dunes/io/scene.hpp"
@@ -96,13 +97,13 @@ int run(int argc, char** argv, int rank, int ranks) {
   }
   const auto& stop = dunes::cli::install_stop_handlers();
 
-  // Rank 0 plans the transforms and decides what is left to run; then every rank loads the
-  // same wisdom and takes every ranks-th member of that list.
+  // Rank 0 decides what is left to run; then every rank takes every ranks-th member of that
+  // list.
   std::vector<std::uint64_t> todo;
   int ok = 1;
   if (rank == 0) {
     try {
-      dunes::sweep::prepare_wisdom(plan.spec, plan.members);
+      std::filesystem::create_directories(plan.spec.output_dir); // members go there
       for (std::size_t m : dunes::cli::still_to_run(plan))
         todo.push_back(m);
       std::printf("%s: %zu members, %zu selected, %zu to run on %d MPI ranks; outputs in %s/\n",
@@ -121,8 +122,6 @@ int run(int argc, char** argv, int rank, int ranks) {
   MPI_Bcast(&count, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
   todo.resize(count);
   MPI_Bcast(todo.data(), static_cast<int>(count), MPI_UINT64_T, 0, MPI_COMM_WORLD);
-  if (rank != 0)
-    dunes::sweep::load_wisdom(plan.spec);
 
   std::vector<std::pair<std::size_t, Result>> mine;
   for (std::size_t j = static_cast<std::size_t>(rank); j < todo.size() && !stop;

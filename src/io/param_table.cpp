@@ -148,6 +148,11 @@ std::vector<ParamSpec> build_table() {
     real("grid", "length", "m", 6.0, 200.0, positive(1e6),
          "domain length along x (the flume's circumference on a ring)", "§9.1",
          [](Scene& p) -> double& { return p.model.grid.length; }),
+    choice("grid", "accuracy", "custom|fast|balanced|accurate", "custom", "custom",
+           "resolution preset instead of grid.nx: the next power of two of cells giving dx <= "
+           "L_sat/2, L_sat/4 or L_sat/8 (flume case c against dx = L_sat/8.6 at a quarter of the "
+           "step: final profile 1.5 %, 0.5 %, reference; T/t_c within 0.6 %, 0.12 %, reference)",
+           "§10", [](Scene& p) -> Accuracy& { return p.model.grid.accuracy; }),
     choice("grid", "boundary", "periodic|open", "periodic", "periodic",
            "periodic ring, or open with upwind influx and free outflow", "§10.2",
            [](Scene& p) -> Boundary& { return p.model.grid.boundary; }),

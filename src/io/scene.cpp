@@ -10,6 +10,7 @@
 
 #include "dunes/initial.hpp"
 #include "dunes/io/param_table.hpp"
+#include "dunes/physics/transport.hpp"
 
 namespace dunes {
 
@@ -334,6 +335,23 @@ std::vector<std::pair<std::string, std::string>> Scene::effective() const {
 namespace {
 
 // Relative input files are relative to `scene_dir` (empty: the working directory).
+// A resolution preset sets grid.nx: the next power of two of cells with at least 2, 4 or 8 of
+// them per saturation length (FFT-friendly; bench/accuracy_trade.py measured the three).
+void apply_accuracy(ModelParams& m, const Checker& checker) {
+  if (m.grid.accuracy == Accuracy::custom)
+    return;
+  if (checker.given("grid.nx"))
+    checker.contradiction("grid.accuracy", "sets grid.nx from L_sat; give one or the other");
+  const double per_saturation_length = m.grid.accuracy == Accuracy::fast       ? 2.0
+                                       : m.grid.accuracy == Accuracy::balanced ? 4.0
+                                                                               : 8.0;
+  const double needed = m.grid.length * per_saturation_length / derive_scales(m).saturation_length;
+  std::size_t nx = 1;
+  while (static_cast<double>(nx) < needed && nx < max_cells)
+    nx <<= 1;
+  m.grid.nx = nx;
+}
+
 Scene parse_in(const std::string& text, const std::string& source,
                const std::vector<std::string>& overrides, const std::filesystem::path& scene_dir) {
   toml::table table;
@@ -471,6 +489,7 @@ Scene parse_in(const std::string& text, const std::string& source,
     init.length = 0.0;
   if (from_volume && !checker.given("initial.radius"))
     init.radius = 0.0;
+  apply_accuracy(scene.params.model, checker);
   checker.run();
   scene.params.initial.file = resolved(scene.params.initial.file, scene_dir);
   for (auto& phase : scene.params.schedule)
