@@ -2,7 +2,8 @@
 """Speed against accuracy on flume case c (heap -> steady -> stop -> reversed -> steady).
 
 Runs a converged reference (8192 cells, SSP-RK3 at a quarter of its stability limit), then a grid
-of resolutions and integrators, and for each prints the wall time, steps, flux evaluations and
+of resolutions and integrators (the grid.accuracy presets are SSP-RK3 at 1024, 2048 and 4096
+cells here, marked on the figure), and for each prints the wall time, steps, flux evaluations and
 the error against the reference in: the final profile (L2 over the reference's sand, after
 putting both crests at the same place), T_dev/t_c, T_rev/t_c and the developed Z/L. Writes the
 table (CSV) and the Pareto figure (error against wall time).
@@ -31,6 +32,8 @@ sys.path.insert(0, os.path.join(ROOT, "validation"))
 import flume  # noqa: E402  (running a case and reading its summary)
 
 REFERENCE = ("reference", ["time.cfl=0.25"])
+# grid.accuracy presets (SSP-RK3 at time.cfl 0.8): the nx they give on case c's 6 m ring.
+PRESETS = {1024: "fast", 2048: "balanced", 4096: "accurate"}
 INTEGRATORS = {  # label -> --set overrides
     "ssp_rk3 cfl 0.8": [],
     "ssp_rk3 cfl 0.4": ["time.cfl=0.4"],
@@ -124,6 +127,11 @@ def main(argv=None):
             front.append(t)
     ax.loglog([t["wall_s"] for t in front], [t["profile_L2"] for t in front], "k--", lw=0.8,
               label="Pareto front")
+    for t in table:
+        if t["integrator"] == "ssp_rk3 cfl 0.8" and t["nx"] in PRESETS:
+            ax.plot(t["wall_s"], t["profile_L2"], "ks", mfc="none", ms=11)
+            ax.annotate(f'preset "{PRESETS[t["nx"]]}"', (t["wall_s"], t["profile_L2"]),
+                        xytext=(6, -12), textcoords="offset points", fontsize=8)
     ax.set_xlabel("wall time (s)")
     ax.set_ylabel("final profile L2 error (relative)")
     ax.set_title("flume case c, full cycle: error against cost")
