@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdint>
 #include <vector>
 
 #include "dunes/initial.hpp"
@@ -87,6 +88,7 @@ void BM_SlicedStep(benchmark::State& st) {
 
 // The transforms of one flux evaluation: rows of n cells (batched, `rows` of them), or one 2D
 // transform of rows x n with two inverse transforms (tau_x and tau_y) when `two_d` is set.
+// Measured plans: the fastest transforms FFTW has, the floor a step is compared with.
 void BM_FftPairs(benchmark::State& st) {
   const int n = static_cast<int>(st.range(0)), rows = static_cast<int>(st.range(1));
   const bool two_d = st.range(2) != 0;
@@ -114,42 +116,24 @@ void BM_FftPairs(benchmark::State& st) {
   fftw_free(spec);
 }
 
-void BM_FftPair(benchmark::State& st) {
-  const auto n = static_cast<int>(st.range(0));
-  double* real = fftw_alloc_real(static_cast<std::size_t>(n));
-  fftw_complex* spec = fftw_alloc_complex(static_cast<std::size_t>(n / 2 + 1));
-  fftw_plan fwd = fftw_plan_dft_r2c_1d(n, real, spec, FFTW_MEASURE);
-  fftw_plan bwd = fftw_plan_dft_c2r_1d(n, spec, real, FFTW_MEASURE);
-  for (int i = 0; i < n; ++i)
-    real[i] = 1e-3 * (i % 17);
-  for (auto _ : st) {
-    fftw_execute(fwd);
-    fftw_execute(bwd);
-    benchmark::DoNotOptimize(real);
-  }
-  fftw_destroy_plan(fwd);
-  fftw_destroy_plan(bwd);
-  fftw_free(real);
-  fftw_free(spec);
-}
-
 } // namespace
 
 BENCHMARK(BM_ProfileStep)->Arg(1024)->Arg(4096)->Arg(16384)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_FftPair)->Arg(1024)->Arg(4096)->Arg(16384)->Unit(benchmark::kMicrosecond);
-// {nx, ny, full}: sliced and full at 256 x 256 and 1024 x 256, full also at 512 x 512.
-BENCHMARK(BM_SlicedStep)
-    ->Args({256, 256, 0})
-    ->Args({1024, 256, 0})
-    ->Args({256, 256, 1})
-    ->Args({1024, 256, 1})
-    ->Args({512, 512, 1})
-    ->Unit(benchmark::kMillisecond);
+// {n, rows, 2D}: the profile's transforms, one row of n cells.
 BENCHMARK(BM_FftPairs)
-    ->Args({256, 256, 0})
-    ->Args({1024, 256, 0})
-    ->Args({256, 256, 1})
-    ->Args({1024, 256, 1})
-    ->Args({512, 512, 1})
-    ->Unit(benchmark::kMillisecond);
+    ->Args({1024, 1, 0})
+    ->Args({4096, 1, 0})
+    ->Args({16384, 1, 0})
+    ->Unit(benchmark::kMicrosecond);
+
+// {nx, ny, full}: sliced and full at 256 x 256 and 1024 x 256, full also at 512 x 512; each
+// step beside the transforms it needs.
+void bed_sizes(benchmark::internal::Benchmark* b) {
+  for (const auto& args : std::vector<std::vector<std::int64_t>>{
+           {256, 256, 0}, {1024, 256, 0}, {256, 256, 1}, {1024, 256, 1}, {512, 512, 1}})
+    b->Args(args);
+  b->Unit(benchmark::kMillisecond);
+}
+BENCHMARK(BM_SlicedStep)->Apply(bed_sizes);
+BENCHMARK(BM_FftPairs)->Apply(bed_sizes);
 BENCHMARK_MAIN();
