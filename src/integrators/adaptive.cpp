@@ -118,6 +118,7 @@ void AdaptiveStepper::start(const State& s) {
   check(ERKStepSetStabilityFn(memory_, stability_callback, this), "ERKStepSetStabilityFn");
   check(ERKStepSetMaxNumSteps(memory_, std::numeric_limits<long>::max()), "ERKStepSetMaxNumSteps");
   check(ERKStepSetInitStep(memory_, 0.1 * first_step_), "ERKStepSetInitStep");
+  flow_ = model_->flow();
   started_ = true;
 }
 
@@ -129,12 +130,16 @@ StepReport AdaptiveStepper::step(SlicedModel& model, State& s, const StepControl
   if (!started_)
     start(s);
   double* y = N_VGetArrayPointer(vec(y_));
-  // Restart from the caller's state when it was changed from outside (a new phase's bed, a
-  // driver's edit) or by the projection after the last step.
+  // Restart from the caller's state when it was changed from outside (a driver's edit), by the
+  // projection after the last step, or when the flow changed (a new phase): the integrator
+  // must not reuse a right-hand side of the old bed or flow.
   sunrealtype now = 0.0;
   ERKStepGetCurrentTime(memory_, &now);
   const auto floor = model.floor();
-  bool changed = now != s.time || y[n] != s.sand_in || y[n + 1] != s.sand_out;
+  const Flow flow = model.flow();
+  bool changed = now != s.time || y[n] != s.sand_in || y[n + 1] != s.sand_out ||
+                 flow.u_star != flow_.u_star || flow.direction != flow_.direction;
+  flow_ = flow;
   for (std::size_t i = 0; i < n && !changed; ++i)
     changed = y[i] - margin_ + floor[i] != s.h[i];
   if (changed) {

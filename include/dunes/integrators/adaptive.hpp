@@ -54,6 +54,7 @@ private:
   bool started_ = false;
   double restart_step_ = 0.0; // the step reached before a projection restarted the integrator
   double first_step_ = 0.0;   // the explicit scheme's step at the start (s)
+  Flow flow_;                 // the flow of the last step
   long evaluations_ = 0;
   std::vector<double> h_, q_, dhdt_;
 };
