@@ -42,6 +42,7 @@ configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 add_library(dunes_core
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   src/grid.cpp
+  src/frame.cpp
   src/physics/shear.cpp
   src/physics/shear2d.cpp
   src/physics/weng.cpp

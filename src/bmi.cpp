@@ -127,7 +127,7 @@ struct BmiDunes::Running {
   double next_step = 0.0;      // s, the length of the next Update
 
   Running(const Scene& s, InitialBed bed)
-      : scene(s), settings(simulation_settings(s.params)),
+      : scene(s), settings(simulation_settings(s.params, bed)),
         model(s.params.model, std::move(bed.floor)),
         sim(model, State{.h = std::move(bed.h)}, settings), q(model.flux_size()),
         dhdt(model.cells()) {

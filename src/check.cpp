@@ -49,6 +49,8 @@ std::string describe_scene(const Scene& scene) {
   model.face_fluxes(flat, 0.0, q);
   out << "stability_step_flat_bed = " << model.stable_step(1.0) << " s  (SSP-RK3 limit; runs use "
       << scene.params.time.cfl << " of it)\n";
+  out << "neutral_wavelength = " << neutral_wavelength(model.linear_bed())
+      << " m  (flat-bed waves shorter than this decay, physics.md 6.1)\n";
   return out.str();
 }
 

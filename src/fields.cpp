@@ -33,6 +33,10 @@ constexpr std::array fields{
               FieldLocation::series},
     FieldInfo{"sand_out", "m2", "cumulative sand volume per unit width left (bulk)",
               FieldLocation::series},
+    FieldInfo{
+        "frame_offset", "m",
+        "lab position of the frame's origin (grid.follow_dune; x + frame_offset is in the lab)",
+        FieldLocation::series},
     FieldInfo{"dt", "s", "last time step", FieldLocation::series},
     FieldInfo{"steps", "1", "time steps taken", FieldLocation::series},
     FieldInfo{"slope_angle", "degree", "bed slope angle, positive rising along +x",

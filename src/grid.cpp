@@ -24,6 +24,19 @@ void mirror_cells(std::span<double> cells) {
   std::reverse(cells.begin(), cells.end());
 }
 
+void shift_cells(std::span<double> cells, long by, double fill) {
+  const long n = static_cast<long>(cells.size());
+  if (by >= n || -by >= n) {
+    std::fill(cells.begin(), cells.end(), fill);
+  } else if (by > 0) {
+    std::copy(cells.begin() + by, cells.end(), cells.begin());
+    std::fill(cells.end() - by, cells.end(), fill);
+  } else if (by < 0) {
+    std::copy_backward(cells.begin(), cells.end() + by, cells.end());
+    std::fill(cells.begin(), cells.begin() - by, fill);
+  }
+}
+
 void mirror_face_fluxes(std::span<double> faces) {
   std::reverse(faces.begin(), faces.end());
   for (double& q : faces)

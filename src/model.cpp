@@ -7,7 +7,6 @@
 #include <stdexcept>
 
 #include "dunes/physics/exner.hpp"
-#include "dunes/physics/stability.hpp"
 #include "dunes/physics/weng.hpp"
 
 namespace dunes {
@@ -84,17 +83,20 @@ void SlicedModel::set_flow(const Flow& flow) {
   now.flow.u_star = flow.u_star;
   scales_ = derive_scales(params_, flow.u_star);
   transverse_ = transverse_settings(now, scales_, dy_);
-  const double slope_term =
-      params_.transport.slope_correction && scales_.tau0 > 0.0
-          ? scales_.tau_threshold / (scales_.tau0 * params_.transport.slope_mu)
-          : 0.0;
-  const LinearBed unit{params_.shear.A, params_.shear.B, 1.0, scales_.saturation_length,
-                       slope_term};
+  const LinearBed unit = linear_bed();
   const double beta = relaxation_weight(saturation_);
   radius_per_Qtau_ = full() ? shear2d_->max_over_modes([&](double kx, ShearSymbol s) {
     return std::abs(omega_discrete(unit, s.x, kx, grid_.dx, beta));
   })
                             : spectral_radius(unit, grid_.nx, grid_.dx, beta);
+}
+
+LinearBed SlicedModel::linear_bed() const {
+  const double slope_term =
+      params_.transport.slope_correction && scales_.tau0 > 0.0
+          ? scales_.tau_threshold / (scales_.tau0 * params_.transport.slope_mu)
+          : 0.0;
+  return {params_.shear.A, params_.shear.B, 1.0, scales_.saturation_length, slope_term};
 }
 
 void SlicedModel::mirror_slices(std::span<double> c) const {
@@ -194,7 +196,8 @@ void SlicedModel::fluxes_along_flow(std::span<const double> h, std::span<const d
 
   // §4.2-4.3: saturated flux with the slope of the bed along the flow; §4.1, §4.4: relaxation
   // towards saturation along the flow, slice by slice.
-  const double influx = params_.flow.influx_fraction * q_sat_law_(scales_.tau0, 0.0);
+  const double influx =
+      recirculates() ? inlet_flux_ : params_.flow.influx_fraction * q_sat_law_(scales_.tau0, 0.0);
   for (std::size_t j = 0; j < ny_; ++j) {
     const auto row = h.subspan(j * nx, nx);
     for (std::size_t i = 0; i < nx; ++i) {

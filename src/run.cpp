@@ -8,6 +8,7 @@
 #include "dunes/diagnostics/horns.hpp"
 #include "dunes/diagnostics/timescale.hpp"
 #include "dunes/diagnostics/tracker.hpp"
+#include "dunes/frame.hpp"
 #include "dunes/io/output.hpp"
 #include "dunes/io/profile_reader.hpp"
 #include "dunes/progress.hpp"
@@ -25,19 +26,11 @@ InitialBed initial_bed(const Scene& scene) {
   return bed;
 }
 
-double sand_volume(std::span<const double> h, std::span<const double> floor, double dx) {
-  double sum = 0.0, carry = 0.0; // Kahan summation
-  for (std::size_t i = 0; i < h.size(); ++i) {
-    const double y = (h[i] - floor[i]) - carry;
-    const double t = sum + y;
-    carry = (t - sum) - y;
-    sum = t;
-  }
-  return sum * dx;
-}
-
-SimulationSettings simulation_settings(const SceneParams& p) {
+SimulationSettings simulation_settings(const SceneParams& p, const InitialBed& bed) {
   SimulationSettings s;
+  if (p.model.grid.follow_dune)
+    s.follow_centre = sand_centroid_x(bed.h, bed.floor, p.model.grid.nx,
+                                      p.model.grid.length / static_cast<double>(p.model.grid.nx));
   s.control.cfl = p.time.cfl;
   s.control.max_dh = p.time.max_dh_diameters * p.model.grains.diameter;
   s.control.max_dt = p.time.max_dt;
@@ -131,8 +124,9 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   const std::vector<double> central_floor(central_floor_view.begin(), central_floor_view.end());
   DuneTracker tracker(grid, central_floor, ts);
   State state;
+  const SimulationSettings settings = simulation_settings(p, bed);
   state.h = std::move(bed.h);
-  Simulation sim(model, std::move(state), simulation_settings(p));
+  Simulation sim(model, std::move(state), settings);
   const auto schedule = schedule_of(p);
   sim.set_phases(phases_of(schedule, tracker, ts, grid, central_floor, central));
 
@@ -141,7 +135,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     tracker.begin_phase(s.state().time, central.profile(s.state().h), s.model().flow(), s.phase());
   });
   sim.every_step([&](Simulation& s) {
-    tracker.after_step(central.profile(s.state().h));
+    tracker.after_step(central.profile(s.state().h), s.state().frame_offset);
     if (options.stop && *options.stop) {
       s.request_stop();
       summary.interrupted = true;
@@ -188,6 +182,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
                    {"sand_volume", sand_volume(st.h, s.model().floor(), cell_area)},
                    {"sand_in", st.sand_in},
                    {"sand_out", st.sand_out},
+                   {"frame_offset", st.frame_offset},
                    {"dt", s.last_step().dt},
                    {"steps", static_cast<double>(st.steps)},
                    {"phase", static_cast<double>(s.phase() + 1)},

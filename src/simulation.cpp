@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "dunes/frame.hpp"
+
 namespace dunes {
 
 std::unique_ptr<Stepper> make_stepper(const SlicedModel& model, const SimulationSettings& s) {
@@ -57,11 +59,32 @@ void Simulation::check_finite() const {
   }
 }
 
+void Simulation::follow_dune() {
+  const Grid1D& grid = model_.grid();
+  const long cells = frame_lag_cells(sand_centroid_x(state_.h, model_.floor(), grid.nx, grid.dx),
+                                     settings_.follow_centre, grid.dx);
+  if (cells == 0)
+    return;
+  const double left = move_frame(state_.h, model_.floor(), grid.nx, cells);
+  state_.sand_out += left * grid.dx * model_.slice_width(); // it left the frame
+  state_.frame_offset += static_cast<double>(cells) * grid.dx;
+}
+
 void Simulation::step(double target) {
   if (state_.steps >= settings_.max_steps)
     throw NumericalError("the run reached time.max_steps = " + std::to_string(settings_.max_steps) +
                          " at t = " + std::to_string(state_.time) + " s");
+  const double in_before = state_.sand_in, out_before = state_.sand_out;
+  model_.set_inlet_flux(state_.inlet_flux);
   last_ = stepper_->step(model_, state_, settings_.control, target - state_.time);
+  if (std::isfinite(settings_.follow_centre))
+    follow_dune();
+  if (model_.recirculates() && last_.dt > 0.0) {
+    // What left comes back at the rate that would return it over a step as long as this one;
+    // counting it in transit keeps the domain's sand plus the sand in transit exact.
+    state_.sand_in_transit += (state_.sand_out - out_before) - (state_.sand_in - in_before);
+    state_.inlet_flux = std::max(0.0, state_.sand_in_transit) / (last_.dt * model_.width());
+  }
   // Times closer than this count as reached (round-off in t + dt).
   if (std::isfinite(target) &&
       std::abs(state_.time - target) <= 1e-12 * std::max(1.0, std::abs(target)))

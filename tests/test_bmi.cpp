@@ -76,7 +76,7 @@ TEST(BmiControl, UpdateUntilIsTheSimulationsOwnRun) {
   const Scene s = scene();
   InitialBed b = initial_bed(s);
   SlicedModel model(s.params.model, b.floor);
-  Simulation sim(model, State{.h = b.h}, simulation_settings(s.params));
+  Simulation sim(model, State{.h = b.h}, simulation_settings(s.params, b));
   sim.run(3.7);
 
   BmiDunes m = initialized(s);

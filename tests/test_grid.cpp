@@ -25,3 +25,15 @@ TEST(Grid, MirrorIsAnInvolutionAndFlipsFluxes) {
   mirror_face_fluxes(faces);
   EXPECT_EQ(faces, (std::vector<double>{0.5, 1, 2, 3, 0.5}));
 }
+
+TEST(Grid, ShiftCellsMovesWholeCellsAndFills) {
+  std::vector<double> v{1, 2, 3, 4, 5};
+  shift_cells(v, 2, 0.0);
+  EXPECT_EQ(v, (std::vector<double>{3, 4, 5, 0, 0}));
+  shift_cells(v, -1, 9.0);
+  EXPECT_EQ(v, (std::vector<double>{9, 3, 4, 5, 0}));
+  shift_cells(v, 0, 7.0);
+  EXPECT_EQ(v, (std::vector<double>{9, 3, 4, 5, 0}));
+  shift_cells(v, -5, 7.0);
+  EXPECT_EQ(v, (std::vector<double>(5, 7.0)));
+}

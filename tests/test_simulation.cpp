@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "dunes/diagnostics/shape.hpp"
 #include "dunes/simulation.hpp"
 
 using namespace dunes;
@@ -135,4 +136,43 @@ TEST(Simulation, ACriterionEndsAPhaseEarly) {
   sim.run();
   EXPECT_TRUE(early);
   EXPECT_LT(sim.state().time, 1.0);
+}
+
+TEST(Simulation, RecirculationFeedsTheOutflowBackAcrossTheWidth) {
+  // An open bed of 4 slices, sand only on slice 1: what leaves downwind during a step enters
+  // every slice upwind during the next, at the mean rate over the width.
+  ModelParams p;
+  p.grid = {64, 0.5, Boundary::open};
+  p.slices.ny = 4;
+  p.slices.width = 0.04;
+  p.flow.recirculate = true;
+  const std::size_t nx = 64, ny = 4;
+  SlicedModel model(p, std::vector<double>(nx * ny, 0.0));
+  State s;
+  s.h.assign(nx * ny, 0.0);
+  for (std::size_t i = 56; i < 64; ++i)
+    s.h[nx + i] = 0.004; // at the outlet, so that sand leaves at once
+  SimulationSettings settings;
+  Simulation sim(model, s, settings);
+  const double v0 = sand_volume(s.h, model.floor(), model.grid().dx * model.slice_width());
+  for (int k = 0; k < 200; ++k) {
+    const double rate = sim.state().inlet_flux;
+    sim.step();
+    const State& st = sim.state();
+    // This step's inflow: the recirculated rate in every slice (the inlet face of each).
+    for (std::size_t j = 0; j < ny; ++j)
+      ASSERT_EQ(model.fields().q[j * (nx + 1)], rate);
+    // The next step's rate brings back, over a step as long as this one, what is in transit.
+    ASSERT_GE(st.sand_in_transit, 0.0);
+    ASSERT_DOUBLE_EQ(st.inlet_flux, st.sand_in_transit / (sim.last_step().dt * model.width()));
+    // The domain's sand and the sand in transit add up to the initial sand.
+    const double v = sand_volume(st.h, model.floor(), model.grid().dx * model.slice_width());
+    ASSERT_NEAR(v + st.sand_in_transit, v0, 1e-15) << "step " << k;
+  }
+  const State& st = sim.state();
+  EXPECT_GT(st.sand_out, 0.1 * v0);
+  EXPECT_GT(st.sand_in, 0.1 * v0);
+  // The sand came back on every slice, not only on the one it left from.
+  for (std::size_t j = 0; j < ny; ++j)
+    EXPECT_GT(model.fields().q[j * (nx + 1) + 4], 0.0) << "slice " << j;
 }

@@ -75,3 +75,41 @@ TEST(Tracker, ReversedPhaseMeasuresTheStossOnTheOtherSide) {
   EXPECT_EQ(s.phase, 1u);
   EXPECT_EQ(s.displacement, 0.0);
 }
+
+TEST(Tracker, ADuneLosingItsSandIsNotSteadyEvenAtAFixedShape) {
+  // A dune shrinking at a fixed shape: Z/L and L_stoss/L stay constant while its t_c, hence the
+  // steady window, shrinks with it. Its sand is not steady, so neither is the dune.
+  const Grid1D grid(n, P, Boundary::periodic);
+  const std::vector<double> floor(n, 0.0);
+  auto shrunk = [](double scale) { // h(x) -> scale h(1 + (x - 1) / scale)
+    const std::vector<double> h = dune_at(1.0);
+    std::vector<double> out(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = 1.0 + ((static_cast<double>(i) + 0.5) * dx - 1.0) / scale;
+      const long k = std::lround(x / dx - 0.5);
+      if (k >= 0 && k < static_cast<long>(n))
+        out[i] = scale * h[static_cast<std::size_t>(k)];
+    }
+    return out;
+  };
+  DuneTracker tracker(grid, floor, settings());
+  tracker.begin_phase(0.0, shrunk(1.0), Flow{0.103, 1}, 0);
+  for (int k = 1; k <= 200; ++k) {
+    const auto h = shrunk(std::exp(-0.01 * k)); // 0.3 m -> 0.04 m long
+    tracker.after_step(h);
+    tracker.sample(k * 1.0, h);
+    EXPECT_NEAR(tracker.samples().back().Lstoss_over_L, 0.8, 0.03);
+  }
+  EXPECT_NEAR(tracker.samples().back().sand, 0.5 * 0.3 * 0.03 * std::exp(-4.0), 2e-6);
+  EXPECT_FALSE(tracker.end_phase(200.0).steady);
+}
+
+TEST(Tracker, NoDuneIsNeverSteady) {
+  const Grid1D grid(n, P, Boundary::periodic);
+  const std::vector<double> floor(n, 0.0), flat(n, 0.0);
+  DuneTracker tracker(grid, floor, settings());
+  tracker.begin_phase(0.0, flat, Flow{0.103, 1}, 0);
+  for (int k = 1; k <= 50; ++k)
+    tracker.sample(k * 1.0, flat);
+  EXPECT_FALSE(tracker.end_phase(50.0).steady);
+}

@@ -30,6 +30,10 @@ double bed_slope(std::span<const double> h, std::size_t i, double dx, bool perio
 // cell i maps to cell nx-1-i.
 void mirror_cells(std::span<double> cells);
 
+// Moves the content of a row by whole cells: cell i takes the value of cell i + by (by > 0 moves
+// it towards -x); cells with nothing to take get `fill`. For a frame that follows a dune.
+void shift_cells(std::span<double> cells, long by, double fill);
+
 // The same mirror on face values (nx+1 of them): face j maps to face nx-j, and a flux changes
 // sign because its direction flips.
 void mirror_face_fluxes(std::span<double> faces);

@@ -27,6 +27,7 @@
 #include "dunes/physics/saturation.hpp"
 #include "dunes/physics/shear.hpp"
 #include "dunes/physics/shear2d.hpp"
+#include "dunes/physics/stability.hpp"
 #include "dunes/physics/transport.hpp"
 #include "dunes/physics/transverse.hpp"
 
@@ -64,6 +65,12 @@ public:
   std::span<const double> floor() const { return floor_; }
   const Flow& flow() const { return flow_; }
   void set_flow(const Flow& flow);
+  // The flux entering every slice at the upwind boundary of an open domain (m^2/s) when the
+  // scene recirculates (flow.recirculate); otherwise flow.influx_fraction sets it.
+  void set_inlet_flux(double q) { inlet_flux_ = q; }
+  double inlet_flux() const { return inlet_flux_; }
+  bool recirculates() const { return !grid_.periodic() && params_.flow.recirculate; }
+  double width() const { return dy_ * static_cast<double>(ny_); } // m (1 for a profile)
 
   // Face fluxes of the bed h for the current flow, limited so that a step of length dt leaves no
   // cell below the floor (dt <= 0: no limit). Also records tau, h_s and q in fields().
@@ -85,6 +92,8 @@ public:
   const FluxFields& fields() const { return fields_; }
   const Scales& scales() const { return scales_; }
   const SaturatedFlux& saturated_flux() const { return q_sat_law_; }
+  // The flat bed of the current flow linearised as in physics.md §6.1, per unit Q_tau.
+  LinearBed linear_bed() const;
 
 private:
   bool full() const { return ny_ > 1 && params_.slices.full_shear; }
@@ -108,7 +117,8 @@ private:
   double dy_;
   std::vector<double> floor_, floor_mirrored_;
   Flow flow_;
-  int last_direction_ = 1; // of the last moving flow: the frame of a stopped phase's avalanches
+  int last_direction_ = 1;  // of the last moving flow: the frame of a stopped phase's avalanches
+  double inlet_flux_ = 0.0; // recirculated influx (m^2/s), see set_inlet_flux
   Scales scales_;
   SaturatedFlux q_sat_law_;
   ShearKernel shear_;

@@ -27,6 +27,7 @@ struct GridParams {
   double length = 6.0; // m
   Boundary boundary = Boundary::periodic;
   Accuracy accuracy = Accuracy::custom; // a preset sets nx from L_sat
+  bool follow_dune = false; // open beds: the frame moves with the sand (frame.hpp; the run's)
 };
 
 enum class Coupling { none, linear, flux_proportional };
@@ -56,6 +57,9 @@ struct FlowParams {
   int direction = 1;             // s_f: +1, -1, or 0 (stopped)
   double u_threshold_tc = 0.007; // u_th entering t_c only (physics.md §8.1), m/s
   double influx_fraction = 0.0;  // open domains: upwind influx over the saturated flat-bed flux
+  // Open domains: the sand leaving downwind comes back upwind, spread evenly across the width
+  // (replaces influx_fraction).
+  bool recirculate = false;
 };
 
 struct ShearParams {

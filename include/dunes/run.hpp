@@ -42,11 +42,9 @@ struct RunSummary {
 // The initial bed of a scene, read from initial.file where the scene says so.
 InitialBed initial_bed(const Scene& scene);
 
-// The step control and guards of a scene's [time] section.
-SimulationSettings simulation_settings(const SceneParams& p);
-
-// Sum of (h - h_ne) dx, compensated so that its own round-off stays far below 1e-12 (m^2).
-double sand_volume(std::span<const double> h, std::span<const double> floor, double dx);
+// The step control and guards of a scene's [time] section, and the frame (grid.follow_dune)
+// that keeps the initial bed's sand centroid.
+SimulationSettings simulation_settings(const SceneParams& p, const InitialBed& bed);
 
 RunSummary run_scene(const Scene& scene, const RunOptions& options);
 

@@ -32,6 +32,9 @@ struct SimulationSettings {
   long max_steps = 100000000;
   Integrator integrator = Integrator::ssp_rk3;
   AdaptiveSettings adaptive; // its table follows `integrator`
+  // Finite: the frame follows the dune on an open bed (frame.hpp), keeping the centroid of the
+  // sand within a cell of this position (m from the frame's origin).
+  double follow_centre = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The stepper the settings choose.
@@ -89,6 +92,7 @@ private:
     double last = -std::numeric_limits<double>::infinity(); // time of the last call
   };
   void run_phase();
+  void follow_dune(); // moves the frame after a step (settings_.follow_centre)
   void check_finite() const;
 
   SlicedModel& model_;

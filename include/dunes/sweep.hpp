@@ -106,7 +106,6 @@ std::vector<std::size_t> shard(std::size_t members, std::size_t k, std::size_t n
 void write_index(const Spec& spec, const std::vector<Member>& members,
                  const std::vector<Result>& results);
 
-
 // Runs the members listed (indices into `members`) on `jobs` worker processes, each
 // `executable sweep SWEEP --member I -o DIR`, its output in DIR/member_NNNN.log. Returns when all
 // have ended or `stop` is set (then the running workers are signalled and awaited). A worker

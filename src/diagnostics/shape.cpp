@@ -79,4 +79,15 @@ void slope_angles(std::span<const double> h, double dx, bool periodic, std::span
     out[i] = std::atan(bed_slope(h, i, dx, periodic)) * 180.0 / std::numbers::pi;
 }
 
+double sand_volume(std::span<const double> h, std::span<const double> floor, double dx) {
+  double sum = 0.0, carry = 0.0; // Kahan summation
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    const double y = (h[i] - floor[i]) - carry;
+    const double t = sum + y;
+    carry = (t - sum) - y;
+    sum = t;
+  }
+  return sum * dx;
+}
+
 } // namespace dunes

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dunes/grid.hpp"
+
 namespace dunes {
 
 NeverEroded::NeverEroded(std::span<const double> h0, std::span<const double> floor)
@@ -12,6 +14,12 @@ NeverEroded::NeverEroded(std::span<const double> h0, std::span<const double> flo
 void NeverEroded::update(std::span<const double> h) {
   for (std::size_t i = 0; i < h.size(); ++i)
     lowest_[i] = std::min(lowest_[i], h[i]);
+}
+
+void NeverEroded::shift(long cells) {
+  // The floor is uniform along x; the cells entering the frame held no sand.
+  shift_cells(initial_, cells, floor_.front());
+  shift_cells(lowest_, cells, floor_.front());
 }
 
 double NeverEroded::fraction() const {

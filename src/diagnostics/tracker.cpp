@@ -35,7 +35,17 @@ void DuneTracker::begin_phase(double time, std::span<const double> h, const Flow
   samples_.back().displacement = 0.0;
 }
 
-void DuneTracker::after_step(std::span<const double> h) {
+void DuneTracker::after_step(std::span<const double> h, double frame_offset) {
+  if (frame_offset != frame_offset_) { // the frame moved: what the tracker holds moves with it
+    const long cells = std::lround((frame_offset - frame_offset_) / grid_.dx);
+    const double moved = static_cast<double>(cells) * grid_.dx;
+    shift_cells(phase_initial_, cells, floor_.front());
+    if (never_eroded_)
+      never_eroded_->shift(cells);
+    last_raw_ -= moved;
+    initial_crest_ -= moved;
+    frame_offset_ = frame_offset;
+  }
   if (never_eroded_)
     never_eroded_->update(h);
 }
@@ -75,6 +85,7 @@ const DuneSample& DuneTracker::sample(double time, std::span<const double> h) {
   }
   s.turnover =
       s.speed != 0.0 ? s.shape.length / std::abs(s.speed) : std::numeric_limits<double>::infinity();
+  s.sand = sand_volume(h, floor_, grid_.dx);
   s.never_eroded = never_eroded_ ? never_eroded_->fraction() : 1.0;
   s.overlap = overlap_fraction(phase_initial_, h, floor_, grid_.dx,
                                wrap(s.shape.crest_x - initial_crest_), grid_.periodic());
@@ -84,11 +95,16 @@ const DuneSample& DuneTracker::sample(double time, std::span<const double> h) {
 
 std::optional<Plateau> DuneTracker::plateau() const {
   std::vector<double> times;
-  std::vector<std::vector<double>> series(2);
+  std::vector<std::vector<double>> series(3);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t k = phase_first_sample_; k < samples_.size(); ++k) {
-    times.push_back(samples_[k].time);
-    series[0].push_back(samples_[k].Z_over_L);
-    series[1].push_back(samples_[k].Lstoss_over_L);
+    const DuneSample& s = samples_[k];
+    times.push_back(s.time);
+    series[0].push_back(s.shape.found ? s.Z_over_L : nan); // no dune: never steady
+    series[1].push_back(s.shape.found ? s.Lstoss_over_L : nan);
+    // A dune losing its sand may keep its shape while it shrinks, and its window (t_c of its
+    // length) with it: its sand must be steady too. On a ring this always holds.
+    series[2].push_back(s.sand);
   }
   if (times.empty() || !std::isfinite(samples_.back().t_c))
     return std::nullopt;

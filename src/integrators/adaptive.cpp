@@ -131,15 +131,17 @@ StepReport AdaptiveStepper::step(SlicedModel& model, State& s, const StepControl
     start(s);
   double* y = N_VGetArrayPointer(vec(y_));
   // Restart from the caller's state when it was changed from outside (a driver's edit), by the
-  // projection after the last step, or when the flow changed (a new phase): the integrator
-  // must not reuse a right-hand side of the old bed or flow.
+  // projection after the last step, or when the flow or the recirculated inlet flux changed:
+  // the integrator must not reuse a right-hand side of the old bed or flow.
   sunrealtype now = 0.0;
   ERKStepGetCurrentTime(memory_, &now);
   const auto floor = model.floor();
   const Flow flow = model.flow();
   bool changed = now != s.time || y[n] != s.sand_in || y[n + 1] != s.sand_out ||
-                 flow.u_star != flow_.u_star || flow.direction != flow_.direction;
+                 flow.u_star != flow_.u_star || flow.direction != flow_.direction ||
+                 model.inlet_flux() != inlet_flux_;
   flow_ = flow;
+  inlet_flux_ = model.inlet_flux();
   for (std::size_t i = 0; i < n && !changed; ++i)
     changed = y[i] - margin_ + floor[i] != s.h[i];
   if (changed) {

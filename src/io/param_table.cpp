@@ -156,6 +156,10 @@ std::vector<ParamSpec> build_table() {
     choice("grid", "boundary", "periodic|open", "periodic", "periodic",
            "periodic ring, or open with upwind influx and free outflow", "§10.2",
            [](Scene& p) -> Boundary& { return p.model.grid.boundary; }),
+    boolean("grid", "follow_dune", false, false,
+            "open bed: the frame moves with the dune by whole cells, keeping the sand's centroid "
+            "where it began (x stays the frame's; the series frame_offset gives its lab position)",
+            "§7", [](Scene& p) -> bool& { return p.model.grid.follow_dune; }),
     // [slices]: a sliced bed h(x, y) (physics.md §6.4, §7)
     integer("slices", "ny", "1", 1, 1, closed(1, 65536),
             "number of slices across the flow (1: the 2D profile model)", "§6.4",
@@ -205,6 +209,11 @@ std::vector<ParamSpec> build_table() {
     real("flow", "influx_fraction", "1", 0.0, 0.0, non_negative(10.0),
          "open domain: upwind influx over the flat-bed saturated flux", "§10.2",
          [](Scene& p) -> double& { return p.model.flow.influx_fraction; }),
+    boolean("flow", "recirculate", false, false,
+            "open domain: the sand leaving downwind enters upwind in the next step, spread evenly "
+            "across the width (a dune fed by the field it sheds into; replaces influx_fraction)",
+            "§7",
+            [](Scene& p) -> bool& { return p.model.flow.recirculate; }),
     // [shear]
     real("shear", "A", "1", 5.7, 5.0, positive(100.0),
          "symmetric shear coefficient A of tau_hat1 = A(|k| + iBk) h", "§2.1, §2.3",

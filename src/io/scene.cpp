@@ -180,6 +180,18 @@ struct Checker {
     if (m.grid.boundary == Boundary::periodic && m.flow.influx_fraction > 0.0)
       contradiction("flow.influx_fraction",
                     "an influx needs grid.boundary = \"open\" (a ring has no inlet)");
+    if (m.grid.boundary == Boundary::periodic && m.grid.follow_dune)
+      contradiction("grid.follow_dune",
+                    "a frame that follows the dune needs grid.boundary = \"open\"");
+    if (m.grid.follow_dune && p.initial.sand_thickness > 0.0)
+      contradiction("grid.follow_dune", "the frame brings in bare floor ahead of the dune, so "
+                                        "initial.sand_thickness must be 0");
+    if (m.grid.boundary == Boundary::periodic && m.flow.recirculate)
+      contradiction("flow.recirculate",
+                    "recirculation needs grid.boundary = \"open\" (a ring recirculates already)");
+    if (m.flow.recirculate && given("flow.influx_fraction"))
+      contradiction("flow.influx_fraction",
+                    "give either flow.influx_fraction or flow.recirculate = true, not both");
     if (given("transport.saturation_length") && given("transport.saturation_length_drag"))
       contradiction("transport.saturation_length",
                     "give either transport.saturation_length or saturation_length_drag, not both");

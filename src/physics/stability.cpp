@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace dunes {
@@ -18,6 +19,14 @@ cplx omega_continuous(const LinearBed& bed, double k) {
   // §6.1 for k > 0; omega(-k) = -conj(omega(k)).
   const cplx w = bed.Q_tau * ak * ak * (a + I * b) / (1.0 + I * ak * bed.L_sat);
   return k >= 0.0 ? w : -std::conj(w);
+}
+
+double neutral_wavelength(const LinearBed& bed) {
+  const double a = bed.A;
+  const double b = bed.A * bed.B - bed.slope_term;
+  if (!(a > 0.0 && b > 0.0))
+    return std::numeric_limits<double>::infinity();
+  return 2.0 * std::numbers::pi * bed.L_sat * a / b;
 }
 
 cplx omega_discrete(const LinearBed& bed, double k, double dx, double beta) {

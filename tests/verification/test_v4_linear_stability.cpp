@@ -38,6 +38,21 @@ TEST(V4, DispersionFormulasMatchTheReferenceNumbers) {
   }
 }
 
+TEST(V4, NeutralWavelengthIsWhereTheGrowthRateVanishes) {
+  // §6.2: K_c = 0.4000 (T1) and 0.3306 (T2); sigma changes sign there.
+  const LinearBed t1{6.0, 0.4, 1.0, 1.0, 0.0}, t2{6.0, 0.4, 1.0, 1.0, 1.0 / (0.6 * 4.0)};
+  EXPECT_NEAR(neutral_wavelength(t1), 2.0 * std::numbers::pi / 0.4, 1e-12);
+  EXPECT_NEAR(2.0 * std::numbers::pi / neutral_wavelength(t2), 0.3306, 5e-5);
+  for (const LinearBed& bed : {t1, t2}) {
+    const double kc = 2.0 * std::numbers::pi / neutral_wavelength(bed);
+    EXPECT_NEAR(omega_continuous(bed, kc).imag(), 0.0, 1e-14);
+    EXPECT_GT(omega_continuous(bed, 0.99 * kc).imag(), 0.0);
+    EXPECT_LT(omega_continuous(bed, 1.01 * kc).imag(), 0.0);
+  }
+  // A slope term stronger than the asymmetry: every wavelength decays.
+  EXPECT_TRUE(std::isinf(neutral_wavelength({6.0, 0.4, 1.0, 1.0, 2.5})));
+}
+
 namespace {
 
 struct Measured {

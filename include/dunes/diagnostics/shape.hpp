@@ -24,6 +24,10 @@ struct DuneShape {
 DuneShape measure_shape(std::span<const double> h, std::span<const double> floor, double dx,
                         bool periodic, int direction, double edge_height);
 
+// Sum of (h - h_ne) dx, compensated so that its own round-off stays far below 1e-12 (m^2; m^3
+// when dx is a cell's area).
+double sand_volume(std::span<const double> h, std::span<const double> floor, double dx);
+
 // Bed slope angle (degree) at each cell, central differences (one-sided at open ends).
 void slope_angles(std::span<const double> h, double dx, bool periodic, std::span<double> out);
 

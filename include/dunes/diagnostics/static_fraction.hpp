@@ -12,6 +12,8 @@ class NeverEroded {
 public:
   NeverEroded(std::span<const double> h0, std::span<const double> floor);
   void update(std::span<const double> h);
+  // Follows a frame that moved by whole cells (frame.hpp): cell i takes cell i + cells.
+  void shift(long cells);
   double fraction() const;
 
 private:

@@ -5,7 +5,8 @@
 // within a relative band `tolerance` of its settled value f_s, the mean over the newest quarter
 // of the window: max |f - f_s| <= tolerance |f_s|.
 // The development time is then the start of the plateau: the earliest time after which every
-// sample up to t stays in that band (so it may reach back before the window).
+// sample up to t stays in that band (so it may reach back before the window). A NaN sample is
+// never in a band, so a caller marks samples that must not count as steady with NaN.
 #include <optional>
 #include <span>
 #include <vector>

@@ -35,6 +35,7 @@ struct DuneSample {
   double t_c = 0.0;            // s, from the current length
   double never_eroded = 0.0;   // static fraction (1)
   double overlap = 0.0;        // static fraction (2)
+  double sand = 0.0;           // m^2, sand above the floor in the followed profile
 };
 
 struct PhaseSummary {
@@ -56,7 +57,9 @@ public:
   DuneTracker(const Grid1D& grid, std::span<const double> floor, const TrackerSettings& s);
 
   void begin_phase(double time, std::span<const double> h, const Flow& flow, std::size_t phase);
-  void after_step(std::span<const double> h);
+  // `frame_offset` (m): the lab position of the frame's origin when the frame follows the dune
+  // (frame.hpp); positions and speeds stay in the lab frame.
+  void after_step(std::span<const double> h, double frame_offset = 0.0);
   const DuneSample& sample(double time, std::span<const double> h);
   // Closes the phase: its steady state, development time and t_c from the final length.
   PhaseSummary end_phase(double time);
@@ -82,6 +85,7 @@ private:
   std::size_t phase_first_sample_ = 0;
   double unwrapped_ = 0.0, last_raw_ = 0.0, phase_origin_ = 0.0;
   bool have_position_ = false;
+  double frame_offset_ = 0.0; // m, of the last step
   std::optional<Plateau> plateau_;
   std::size_t checked_samples_ = 0; // samples seen by the last steady check
 };

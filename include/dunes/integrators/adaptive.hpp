@@ -52,6 +52,7 @@ private:
   void* constraints_ = nullptr;          // N_Vector
   void* memory_ = nullptr;               // ERKStep memory
   bool started_ = false;
+  double inlet_flux_ = 0.0;   // the model's inlet flux at the last step (m^2/s)
   double restart_step_ = 0.0; // the step reached before a projection restarted the integrator
   double first_step_ = 0.0;   // the explicit scheme's step at the start (s)
   Flow flow_;                 // the flow of the last step

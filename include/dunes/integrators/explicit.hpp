@@ -25,6 +25,11 @@ struct State {
   std::vector<double> h; // bed elevation (m), cells
   double sand_in = 0.0;  // bulk volume per unit width that entered (m^2)
   double sand_out = 0.0; // bulk volume per unit width that left (m^2)
+  // With flow.recirculate: the sand that left downwind and has not yet come back (as sand_in),
+  // and the flux bringing it back into every slice upwind during the next step (m^2/s).
+  double sand_in_transit = 0.0;
+  double inlet_flux = 0.0;
+  double frame_offset = 0.0; // m: the lab position of the frame's origin (frame.hpp)
   long steps = 0;
   long flux_evaluations = 0;
 };

@@ -16,6 +16,10 @@ struct LinearBed {
 // omega(k) of §6.1 for h ~ exp(i(kx - omega t)), flow in +x: growth rate Im, phase speed Re/k.
 std::complex<double> omega_continuous(const LinearBed& bed, double k);
 
+// The neutral wavelength 2 pi / k_c of §6.1, k_c L_sat = b / a (m): shorter bed waves decay, so
+// no dune shorter than this lasts. Infinite when the flat bed is stable at every wavelength.
+double neutral_wavelength(const LinearBed& bed);
+
 // omega(k) of the discrete scheme of §6.3 on a grid of spacing dx: spectral shear kernel,
 // central-difference slope term, upwind relaxation with weight beta = q_out - q_in over q_s - q_in
 // per cell (see saturation.hpp).
