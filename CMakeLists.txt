@@ -96,7 +96,7 @@ target_compile_options(dunes_core PRIVATE ${DUNES_WARNINGS})
 
 add_executable(dunes src/cli/main.cpp src/cli/sweep_command.cpp)
 target_link_libraries(dunes PRIVATE dunes_core CLI11::CLI11)
-target_sources(dunes PRIVATE src/cli/config_command.cpp) # dunes config
+target_sources(dunes PRIVATE src/cli/config_command.cpp src/cli/compare_command.cpp)
 target_compile_options(dunes PRIVATE ${DUNES_WARNINGS})
 
 # MPI sweeps: a separate executable, so that `dunes` needs neither MPI nor mpirun; `dunes sweep`

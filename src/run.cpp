@@ -296,6 +296,8 @@ CycleTimes cycle_times(const RunSummary& s) {
       c.rev_horns = horns(k);
       if (ph[0].steady && ph[k].steady)
         c.rev_over_dev = ph[k].development_time / ph[0].development_time;
+      if (k < s.horn_development_times.size())
+        c.rev_over_dev_horns = s.horn_development_times[k] / s.horn_development_times[0];
       break;
     }
   return c;

@@ -126,6 +126,16 @@ TEST(Cli, CompareRunsTheThreeFidelities) {
   for (const char* row : {"2D profile", "sliced 3D", "full 3D", "T_dev/t_c", "wall (s)"})
     EXPECT_NE(r.output.find(row), std::string::npos) << row << "\n" << r.output;
   EXPECT_TRUE(fs::exists(scratch() / "compare" / "full_3D.nc"));
+  // A chosen subset, the 3D runs on their own grid.
+  const auto some = run("compare " + two.string() + " " + three.string() +
+                        " --fidelities 2d,sliced --set-3d slices.ny=4 -o " +
+                        (scratch() / "compare_some").string());
+  EXPECT_EQ(some.status, 0) << some.output;
+  EXPECT_EQ(some.output.find("full 3D"), std::string::npos) << some.output;
+  EXPECT_NE(some.output.find(std::to_string(64 * 4)), std::string::npos) << some.output;
+  EXPECT_FALSE(fs::exists(scratch() / "compare_some" / "full_3D.nc"));
+  EXPECT_EQ(run("compare " + two.string() + " " + three.string() + " --fidelities 2d,fast").status,
+            2);
 }
 
 TEST(Cli, SigintEndsARunCleanlyWithAFinalRecord) {

@@ -57,6 +57,7 @@ struct CycleTimes {
   double rev_over_dev = std::numeric_limits<double>::quiet_NaN(); // T_rev / T_dev (s / s)
   double dev_horns = std::numeric_limits<double>::quiet_NaN();
   double rev_horns = std::numeric_limits<double>::quiet_NaN();
+  double rev_over_dev_horns = std::numeric_limits<double>::quiet_NaN(); // (s / s)
 };
 CycleTimes cycle_times(const RunSummary& s);
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "compare_command.hpp"
 #include "config_command.hpp"
 #include "dunes/io/netcdf.hpp"
 #include "dunes/run.hpp"
@@ -83,39 +84,6 @@ void print_summary(const dunes::RunSummary& s) {
   std::printf("mass balance error (relative): %.3e\n", s.mass_error);
 }
 
-// The three fidelities on one scene: cost against the development and reversal times.
-int run_compare(const std::string& scene_2d, const std::string& scene_3d,
-                const std::vector<std::string>& overrides, const std::string& dir,
-                const std::string& command) {
-  std::filesystem::create_directories(dir);
-  struct Run {
-    const char* label;
-    const std::string* scene;
-    const char* shear;
-  };
-  const Run runs[] = {{"2D profile", &scene_2d, nullptr},
-                      {"sliced 3D", &scene_3d, "slices.shear=slices"},
-                      {"full 3D", &scene_3d, "slices.shear=full"}};
-  std::printf("%-11s %10s %10s %12s %15s %15s %8s %10s %12s\n", "fidelity", "T_dev/t_c",
-              "T_rev/t_c", "T_rev/T_dev", "horns T_dev/tc", "horns T_rev/tc", "cells", "steps",
-              "wall (s)");
-  for (const Run& r : runs) {
-    std::vector<std::string> set = overrides;
-    if (r.shear)
-      set.push_back(r.shear);
-    const dunes::Scene scene = dunes::load_scene(*r.scene, set);
-    std::string out = dir + "/" + r.label + ".nc";
-    std::replace(out.begin(), out.end(), ' ', '_');
-    const dunes::RunSummary s = dunes::run_scene(scene, {out, true, command, false});
-    const dunes::CycleTimes c = dunes::cycle_times(s);
-    std::printf("%-11s %10.4g %10.4g %12.4g %15.4g %15.4g %8zu %10ld %12.2f\n", r.label, c.dev,
-                c.rev, c.rev / c.dev, c.dev_horns, c.rev_horns, s.cells, s.steps, s.wall_seconds);
-    std::fflush(stdout);
-  }
-  std::printf("outputs in %s/\n", dir.c_str());
-  return 0;
-}
-
 } // namespace
 
 int main(int argc, char** argv) {
@@ -138,13 +106,7 @@ int main(int argc, char** argv) {
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
   check->add_option("--set", overrides, "override a parameter: section.key=value (repeatable)");
 
-  std::string scene_3d, compare_dir = "out/compare";
-  auto* compare = app.add_subcommand(
-      "compare", "run a 2D scene and a 3D scene with sliced and full shear, side by side");
-  compare->add_option("scene_2d", scene_path, "2D scene (TOML)")->required();
-  compare->add_option("scene_3d", scene_3d, "sliced 3D scene (TOML)")->required();
-  compare->add_option("--set", overrides, "override a parameter in every run (repeatable)");
-  compare->add_option("-o,--output-dir", compare_dir, "directory of the three outputs");
+  const auto compare = dunes::cli::add_compare_command(app); // src/cli/compare_command.cpp
 
   const auto config = dunes::cli::add_config_command(app); // src/cli/config_command.cpp
   dunes::cli::SweepOptions sweep_options;
@@ -163,8 +125,8 @@ int main(int argc, char** argv) {
   if (*sweep)
     return dunes::cli::run_sweep_command(sweep_options, argc, argv);
   try {
-    if (*compare)
-      return run_compare(scene_path, scene_3d, overrides, compare_dir, joined(argc, argv));
+    if (*compare->app)
+      return dunes::cli::run_compare_command(*compare, joined(argc, argv));
     const dunes::Scene scene = dunes::load_scene(scene_path, overrides);
     if (*check) {
       dunes::initial_bed(scene); // reads (and checks) an initial profile file
