@@ -41,6 +41,13 @@ void relax_flux(std::span<const double> q_sat, std::span<const double> cover,
     sweep(q_sat, cover, beta, ramp, q);
     return;
   }
+  // A ring without sand carries no flux. (Over bare floor every constant flux up to q_s is a
+  // fixed point of the sweep, since erosion is off there; the one the loop below would pick is
+  // the saturated flux, sand moving round a ring that holds none.)
+  if (std::none_of(cover.begin(), cover.end(), [](double c) { return c > 0.0; })) {
+    std::fill(q.begin(), q.end(), 0.0);
+    return;
+  }
   double scale = 0.0;
   for (double v : q_sat)
     scale = std::max(scale, std::abs(v));

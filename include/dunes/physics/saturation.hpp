@@ -21,7 +21,8 @@ double relaxation_weight(const SaturationSettings& s);
 
 // Face fluxes q[0..n] from q_s[0..n-1] and the sand cover h - h_ne of each cell.
 // Open domain: q[0] = influx is given. Ring: q[0] = q[n] is solved for (the sweep is affine in
-// q[0], so a Newton step on the periodicity condition closes it exactly, §10.3).
+// q[0], so a Newton step on the periodicity condition closes it exactly, §10.3); a ring without
+// sand (no cover > 0) carries no flux.
 void relax_flux(std::span<const double> q_sat, std::span<const double> cover,
                 const SaturationSettings& s, bool periodic, double influx, std::span<double> q);
 
