@@ -2,21 +2,35 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One executable per test file; each ctest entry is one GoogleTest case.
-function(dunes_test file)
+function(dunes_test_executable file)
   get_filename_component(name ${file} NAME_WE)
   add_executable(${name} ${file})
   target_link_libraries(${name} PRIVATE dunes_core GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${DUNES_WARNINGS})
   target_compile_definitions(${name} PRIVATE DUNES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              DUNES_CLI="$<TARGET_FILE:dunes>")
+endfunction()
+function(dunes_test file)
+  dunes_test_executable(${file})
+  get_filename_component(name ${file} NAME_WE)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The extremes matrix is one ctest entry, so that the table it prints at the end holds every case.
+set(extremes ${CMAKE_CURRENT_SOURCE_DIR}/test_extremes.cpp)
 file(GLOB unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(REMOVE_ITEM unit_tests ${extremes})
 file(GLOB verification_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verification/test_*.cpp)
 foreach(t ${unit_tests} ${verification_tests})
   dunes_test(${t})
 endforeach()
+dunes_test_executable(${extremes})
+# Under the sanitizers (the debug preset) its long run takes 10^5 steps instead of 10^6, and says so.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  target_compile_definitions(test_extremes PRIVATE DUNES_EXTREMES_LONG_STEPS=100000)
+endif()
+add_test(NAME extremes_matrix COMMAND test_extremes)
+set_tests_properties(extremes_matrix PROPERTIES TIMEOUT 600)
 
 # The plotting scripts on short real runs (Debian's python3-matplotlib, -xarray, -netcdf4).
 add_test(NAME plot_scripts
