@@ -113,3 +113,23 @@ TEST(Tracker, NoDuneIsNeverSteady) {
     tracker.sample(k * 1.0, flat);
   EXPECT_FALSE(tracker.end_phase(50.0).steady);
 }
+
+TEST(Tracker, PositionsStayInTheLabWhenTheFrameFollowsTheDune) {
+  // The dune keeps its place in a frame that moves 2 cells per step along +x: its crest moves
+  // in the lab by the frame's offset, the shape superposed crest on crest is unchanged, and the
+  // lowest surfaces move with the frame (every grain is lifted once the dune has passed).
+  const Grid1D grid(n, P, Boundary::open);
+  const std::vector<double> floor(n, 0.0);
+  DuneTracker tracker(grid, floor, settings());
+  const auto h = dune_at(1.0);
+  tracker.begin_phase(0.0, h, Flow{0.103, 1}, 0);
+  for (int k = 1; k <= 300; ++k) {
+    tracker.after_step(h, 2.0 * k * dx);
+    tracker.sample(k * 1.0, h);
+  }
+  const DuneSample& last = tracker.samples().back();
+  EXPECT_NEAR(last.displacement, 600 * dx, 1e-9);
+  EXPECT_NEAR(last.speed, 2.0 * dx, 1e-9);
+  EXPECT_NEAR(last.overlap, 1.0, 1e-12);
+  EXPECT_NEAR(last.never_eroded, 0.0, 1e-12); // moved twice its length over the same place
+}

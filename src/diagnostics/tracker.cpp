@@ -36,14 +36,13 @@ void DuneTracker::begin_phase(double time, std::span<const double> h, const Flow
 }
 
 void DuneTracker::after_step(std::span<const double> h, double frame_offset) {
-  if (frame_offset != frame_offset_) { // the frame moved: what the tracker holds moves with it
+  if (frame_offset != frame_offset_) {
+    // The frame moved: the lowest surfaces belong to places, which move with it. The phase's
+    // initial profile stays as it is: the overlap superposes it crest on crest wherever it was.
     const long cells = std::lround((frame_offset - frame_offset_) / grid_.dx);
-    const double moved = static_cast<double>(cells) * grid_.dx;
-    shift_cells(phase_initial_, cells, floor_.front());
     if (never_eroded_)
       never_eroded_->shift(cells);
-    last_raw_ -= moved;
-    initial_crest_ -= moved;
+    last_raw_ -= static_cast<double>(cells) * grid_.dx;
     frame_offset_ = frame_offset;
   }
   if (never_eroded_)
