@@ -383,7 +383,7 @@ std::vector<ParamSpec> build_table() {
          "height (in d) above the base level where a dune's edges are placed", "§8.3",
          [](Scene& p) -> double& { return p.diagnostics.edge_diameters; }),
     real("diagnostics", "steady_window_tc", "1", 1.0, 1.0, positive(1e6),
-         "steady when Z/L and L_stoss/L stay in their band over this many t_c", "§8.3",
+         "steady when Z/L, L_stoss/L and the followed sand stay in their band over this many t_c", "§8.3",
          [](Scene& p) -> double& { return p.diagnostics.steady_window_tc; }),
     real("diagnostics", "steady_tolerance", "1", 0.02, 0.02, positive(1.0),
          "relative half-width of the band of the steady criterion", "§8.3",
