@@ -438,29 +438,57 @@ def barchan_done():
     return all(os.path.exists(p) for p in barchan_paths())
 
 
+def barchan_figures(path_3d):
+    """Top views through the reversal, the central slice and the horns (scripts/plot_planform.py):
+    the developed barchan, the reversed flow's first records (horns shrinking, gone, regrowing)
+    and the end."""
+    with netCDF4.Dataset(path_3d) as ds:
+        times = np.asarray(ds["time"][:])
+        phase = np.asarray(ds["phase"][:])
+    second = times[phase == 2]
+    chosen = [times[phase == 1][-1]] + list(second[1:4]) + [second[len(second) // 2], times[-1]]
+    prefix = os.path.join(FIGURES, "barchan")
+    subprocess.run(["/usr/bin/python3", os.path.join(flume.ROOT, "scripts", "plot_planform.py"),
+                    path_3d, "--out", prefix, "--times", ",".join(f"{t:.17g}" for t in chosen)],
+                   check=True)
+    return [os.path.basename(prefix) + suffix
+            for suffix in ("_planform.png", "_central.png", "_horns.png")]
+
+
 def section_barchan():
     text = ["## 8. Barchan (sliced 3D) and its 2D counterpart\n"]
     paths = barchan_paths()
     if not barchan_done():
-        text.append("**Pending.** The barchan scene (configs/barchan/aeolian_gaussian_hill.toml) "
-                    "takes hours on one core with the present code (about 4 h, scaled from a "
-                    "trial at 64 x 8 cells), more than this campaign affords; "
-                    "`validation/run_all --barchan` runs it and its 2D counterpart "
-                    "(configs/aeolian/gaussian_hill.toml) into out/barchan/, and this section "
-                    "then tabulates their phase attributes. No horn-length plateau, central-slice "
-                    "number or barchan sand loss is reported until then.\n")
+        text.append("**Pending.** `validation/run_all --barchan` runs the barchan scene "
+                    "(configs/barchan/aeolian_gaussian_hill.toml, about 25 minutes on one core) "
+                    "and its 2D counterpart (configs/aeolian/gaussian_hill.toml) into "
+                    "out/barchan/; this section then tabulates their phases and draws the "
+                    "barchan's reversal. No horn-length plateau, central-slice number or barchan "
+                    "sand loss is reported until then.\n")
         return "\n".join(text)
     rows = []
     for p in paths:
         with netCDF4.Dataset(p) as ds:
-            for k in flume.moving_phases(ds):
-                a = lambda n: flume.attribute(ds, f"phase{k}_{n}")
+            moving = flume.moving_phases(ds)
+            for k in moving:
+                a = lambda n, k=k: flume.attribute(ds, f"phase{k}_{n}")
+                first = lambda n: flume.attribute(ds, f"phase{moving[0]}_{n}")
                 rows.append([os.path.basename(p), k, a("development_time") / a("t_c"),
-                             a("development_time_horns") / a("t_c"), a("horn_length"),
-                             a("Z_over_L"), a("static_fraction_never_eroded"),
+                             a("development_time") / first("development_time"),
+                             a("development_time_horns") / a("t_c"), a("L_eq"), a("t_c"),
+                             a("Z_over_L"), a("Lstoss_over_L"), a("horn_length"),
+                             a("static_fraction_never_eroded"), a("static_fraction_overlap"),
                              flume.phase_sand_change(ds, k)])
-    text.append(table(["run", "phase", "T/t_c (central slice)", "T/t_c (horns)", "horn (m)",
-                       "Z/L", "static never eroded", "sand change"], rows))
+    text.append("T/t_c of the followed profile (the 2D dune, or the barchan's central slice) and "
+                "from the horn length; T/T_dev the phase's development time over the first "
+                "phase's; the shape and static fractions at the end of each phase (never "
+                "eroded, overlap: §5); sand change over the phase in the domain (the barchan's "
+                "bed recirculates what its horns shed, so its sand stays in the domain).\n")
+    text.append(table(["run", "phase", "T/t_c", "T/T_dev", "T/t_c (horns)", "L_eq (m)",
+                       "t_c (s)", "Z/L", "L_stoss/L", "horn (m)", "never eroded", "overlap",
+                       "sand change"], rows))
+    for name in barchan_figures(paths[0]):
+        text.append(f"![{name}](figures/{name})\n")
     return "\n".join(text)
 
 
