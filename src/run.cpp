@@ -275,6 +275,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
       summary.initial_volume > 0.0 ? std::abs(balance) / summary.initial_volume : std::abs(balance);
   summary.records = writer.records();
   summary.cells = model.cells();
+  summary.slices = ny;
   return summary;
 }
 

@@ -27,7 +27,7 @@ struct RunSummary {
   double end_time = 0.0; // s
   long steps = 0;
   double wall_seconds = 0.0;
-  double initial_volume = 0.0; // m^2 per unit width
+  double initial_volume = 0.0; // m^2 per unit width for a profile, m^3 for a sliced bed
   double final_volume = 0.0;
   double sand_in = 0.0, sand_out = 0.0;
   double mass_error = 0.0; // |V - V0 - in + out| / V0
@@ -36,6 +36,7 @@ struct RunSummary {
   std::vector<PhaseSummary> phases;
   std::vector<double> horn_development_times; // s per phase from the horn length (NaN: none)
   std::size_t cells = 0;
+  std::size_t slices = 1;
   bool interrupted = false; // ended by RunOptions::stop before the schedule's end
 };
 

@@ -78,9 +78,10 @@ void print_summary(const dunes::RunSummary& s) {
     std::printf("from the horn length: T_dev/t_c = %.3f, T_rev/t_c = %.3f\n", c.dev_horns,
                 c.rev_horns);
   std::printf("output: %s (%zu records)\n", s.output_path.c_str(), s.records);
-  std::printf("sand volume per unit width: initial %.9g m2, final %.9g m2, in %.3g m2, out %.3g "
-              "m2\n",
-              s.initial_volume, s.final_volume, s.sand_in, s.sand_out);
+  const char* units = s.slices > 1 ? "m3" : "m2";
+  std::printf("sand volume%s: initial %.9g %s, final %.9g %s, in %.3g %s, out %.3g %s\n",
+              s.slices > 1 ? "" : " per unit width", s.initial_volume, units, s.final_volume, units,
+              s.sand_in, units, s.sand_out, units);
   std::printf("mass balance error (relative): %.3e\n", s.mass_error);
 }
 
