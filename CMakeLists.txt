@@ -57,11 +57,14 @@ add_library(dunes_core
   src/integrators/explicit.cpp
   src/integrators/adaptive.cpp
   src/simulation.cpp
+  src/breakdown.cpp
   src/progress.cpp
   src/fields.cpp
   src/io/param_table.cpp
   src/io/scene.cpp
+  src/io/archive.cpp
   src/io/netcdf.cpp
+  src/io/checkpoint.cpp
   src/io/output.cpp
   src/io/profile_reader.cpp
   src/run.cpp

@@ -2,12 +2,15 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
+#include <optional>
 
 #include "dunes/diagnostics/central_slice.hpp"
 #include "dunes/diagnostics/horns.hpp"
 #include "dunes/diagnostics/timescale.hpp"
 #include "dunes/diagnostics/tracker.hpp"
+#include "dunes/io/checkpoint.hpp"
 #include "dunes/io/output.hpp"
 #include "dunes/io/profile_reader.hpp"
 #include "dunes/progress.hpp"
@@ -105,6 +108,38 @@ std::vector<Phase> phases_of(const std::vector<FlowPhaseParams>& schedule, DuneT
   return phases;
 }
 
+// The global attributes of an ended phase: its summary, and on a sliced bed the horns'.
+void put_phase_attributes(OutputWriter& writer, const PhaseSummary& ps, bool sliced,
+                          double horn_development_time, double horn_length) {
+  const std::string key = "phase" + std::to_string(ps.index + 1) + "_";
+  for (const auto& [name, value] : {std::pair<const char*, double>{"direction", ps.direction},
+                                    {"u_star", ps.u_star},
+                                    {"start", ps.start},
+                                    {"end", ps.end},
+                                    {"steady", ps.steady ? 1.0 : 0.0},
+                                    {"development_time", ps.steady ? ps.development_time : NAN},
+                                    {"L_eq", ps.L_eq},
+                                    {"t_c", ps.t_c},
+                                    {"Z", ps.last.shape.height},
+                                    {"Z_over_L", ps.last.Z_over_L},
+                                    {"Lstoss_over_L", ps.last.Lstoss_over_L},
+                                    {"static_fraction_never_eroded", ps.developed.never_eroded},
+                                    {"static_fraction_overlap", ps.developed.overlap}})
+    writer.put_global(key + name, value);
+  if (sliced) {
+    writer.put_global(key + "development_time_horns", horn_development_time);
+    writer.put_global(key + "horn_length", horn_length);
+  }
+}
+
+// Everything a restart needs, saved or loaded in one list: the state, the loop, the tracker.
+// (RunRecords, needed before the output is opened, is its own part.)
+void archive_run(Archive& a, Simulation& sim, DuneTracker& tracker) {
+  a.part("state", sim.state(), [](Archive& part, State& st) { for_each_field(st, part); });
+  a.part("simulation", sim, [](Archive& part, Simulation& s) { s.serialize(part); });
+  a.part("tracker", tracker, [](Archive& part, DuneTracker& t) { t.serialize(part); });
+}
+
 } // namespace
 
 RunSummary run_scene(const Scene& scene, const RunOptions& options) {
@@ -117,9 +152,21 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
 
   RunSummary summary;
   summary.output_path = options.output_path.empty() ? p.output.file : options.output_path;
-  summary.initial_volume = sand_volume(bed.h, bed.floor, cell_area);
+  const std::string checkpoint = checkpoint_path(p, summary.output_path);
+  RunRecords book;
+  book.initial_volume = sand_volume(bed.h, bed.floor, cell_area);
+  std::optional<Archive> restart;
+  if (!options.restart.empty()) { // read and checked before the output is touched
+    restart = read_checkpoint(options.restart, scene);
+    restart->part("records", book, [](Archive& a, RunRecords& r) { serialize(a, r); });
+  } else if (!options.overwrite && std::filesystem::exists(checkpoint)) {
+    throw SceneError(checkpoint + ": a checkpoint of an earlier run is there; --restart " +
+                     checkpoint + " continues that run, --overwrite starts afresh");
+  }
+  summary.initial_volume = book.initial_volume;
   OutputWriter writer(summary.output_path, grid, bed.floor, scene,
-                      {options.command_line, options.overwrite}, ny, p.model.slices.width);
+                      {options.command_line, options.overwrite, restart.has_value(), book.records},
+                      ny, p.model.slices.width);
 
   // Diagnostics follow the central slice (the whole profile for one slice).
   const TrackerSettings ts = tracker_settings(p);
@@ -141,8 +188,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     tracker.begin_phase(s.state().time, central.profile(s.state().h), s.model().flow(), s.phase());
   });
   sim.every_step([&](Simulation& s) {
+    if (options.after_step)
+      options.after_step(s);
     tracker.after_step(central.profile(s.state().h));
-    if (options.stop && *options.stop) {
+    if ((options.stop && *options.stop) || s.state().time >= options.stop_at) {
       s.request_stop();
       summary.interrupted = true;
     }
@@ -153,21 +202,17 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
                             s.model().flow().direction != 0 ? s.model().flow().direction : 1,
                             ts.edge_height);
   };
-  std::vector<double> horn_times;
-  std::vector<std::vector<double>> horn_series(1);
   sim.every(p.diagnostics.every, [&](Simulation& s) {
     if (tracker.samples().empty() || tracker.samples().back().time != s.state().time)
       tracker.sample(s.state().time, central.profile(s.state().h));
     if (ny > 1) {
-      horn_times.push_back(s.state().time);
-      horn_series[0].push_back(planform(s).horn_mean);
+      book.horn_times.push_back(s.state().time);
+      book.horn_lengths.push_back(planform(s).horn_mean);
     }
   });
 
   // Output records; t_over_tc is provisional until the phase's developed length is known.
   std::vector<double> q(model.flux_size()), slope(model.cells());
-  std::vector<std::size_t> record_phase;
-  std::vector<double> record_time;
   sim.every(p.output.every, [&](Simulation& s) {
     const auto& st = s.state();
     s.model().face_fluxes(st.h, 0.0, q); // the fields of the state being written
@@ -212,47 +257,50 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
                                              {"dune_width", pf.width}});
     }
     writer.write(snap);
-    record_phase.push_back(s.phase());
-    record_time.push_back(st.time);
+    book.record_phase.push_back(static_cast<double>(s.phase()));
+    book.record_time.push_back(st.time);
   });
 
   sim.on_phase_end([&](Simulation& s) {
     const PhaseSummary ps = tracker.end_phase(s.state().time);
-    summary.phases.push_back(ps);
+    book.phases.push_back(ps);
     // Now t_c of the phase is final: rewrite its records' t_c and t_over_tc.
-    std::size_t first = record_phase.size();
-    while (first > 0 && record_phase[first - 1] == s.phase())
+    std::size_t first = book.record_phase.size();
+    while (first > 0 && book.record_phase[first - 1] == static_cast<double>(s.phase()))
       --first;
-    std::vector<double> tc(record_phase.size() - first, ps.t_c), ratio;
-    for (std::size_t r = first; r < record_phase.size(); ++r)
-      ratio.push_back((record_time[r] - ps.start) / ps.t_c);
+    std::vector<double> tc(book.record_phase.size() - first, ps.t_c), ratio;
+    for (std::size_t r = first; r < book.record_phase.size(); ++r)
+      ratio.push_back((book.record_time[r] - ps.start) / ps.t_c);
     writer.rewrite_series("t_c", first, tc);
     writer.rewrite_series("t_over_tc", first, ratio);
-    const std::string key = "phase" + std::to_string(ps.index + 1) + "_";
-    for (const auto& [name, value] : {std::pair<const char*, double>{"direction", ps.direction},
-                                      {"u_star", ps.u_star},
-                                      {"start", ps.start},
-                                      {"end", ps.end},
-                                      {"steady", ps.steady ? 1.0 : 0.0},
-                                      {"development_time", ps.steady ? ps.development_time : NAN},
-                                      {"L_eq", ps.L_eq},
-                                      {"t_c", ps.t_c},
-                                      {"Z", ps.last.shape.height},
-                                      {"Z_over_L", ps.last.Z_over_L},
-                                      {"Lstoss_over_L", ps.last.Lstoss_over_L},
-                                      {"static_fraction_never_eroded", ps.developed.never_eroded},
-                                      {"static_fraction_overlap", ps.developed.overlap}})
-      writer.put_global(key + name, value);
-    summary.horn_development_times.push_back(NAN);
+    book.horn_development_times.push_back(NAN);
+    book.horn_length_at_end.push_back(book.horn_lengths.empty() ? NAN : book.horn_lengths.back());
     if (ny > 1) { // T from the horn length's plateau, with the window and band of the tracker
+      const std::vector<std::vector<double>> series{book.horn_lengths};
       const auto horns = find_plateau(
-          horn_times, horn_series,
+          book.horn_times, series,
           {p.diagnostics.steady_window_tc * ps.t_c, p.diagnostics.steady_tolerance}, ps.start);
-      summary.horn_development_times.back() = horns ? horns->start - ps.start : NAN;
-      writer.put_global(key + "development_time_horns", summary.horn_development_times.back());
-      writer.put_global(key + "horn_length", horn_series[0].empty() ? NAN : horn_series[0].back());
+      book.horn_development_times.back() = horns ? horns->start - ps.start : NAN;
     }
+    put_phase_attributes(writer, ps, ny > 1, book.horn_development_times.back(),
+                         book.horn_length_at_end.back());
   });
+
+  // Checkpoints between steps, and at a stop or when the guard ends the run.
+  sim.on_checkpoint(p.output.checkpoint_every, p.output.checkpoint_wall_every,
+                    [&](Simulation& s, CheckpointReason) {
+                      Archive a = Archive::saving();
+                      book.records = writer.records();
+                      a.part("records", book, [](Archive& r, RunRecords& b) { serialize(r, b); });
+                      archive_run(a, s, tracker);
+                      write_checkpoint(checkpoint, a, scene);
+                    });
+  if (restart) {
+    archive_run(*restart, sim, tracker);
+    for (std::size_t k = 0; k < book.phases.size(); ++k)
+      put_phase_attributes(writer, book.phases[k], ny > 1, book.horn_development_times[k],
+                           book.horn_length_at_end[k]);
+  }
 
   double planned = 0.0;
   for (const auto& sp : schedule)
@@ -263,7 +311,12 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   if (options.progress)
     sim.every_wall(p.output.progress_every, [&](Simulation& s) { progress.update(s); });
 
-  sim.run();
+  try {
+    sim.run();
+  } catch (const GuardError& e) {
+    throw GuardError(std::string(e.what()) + ", in the last record of " + summary.output_path +
+                     " and in the checkpoint " + checkpoint);
+  }
   if (options.progress)
     progress.finish(sim);
 
@@ -280,6 +333,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
       summary.initial_volume > 0.0 ? std::abs(balance) / summary.initial_volume : std::abs(balance);
   summary.records = writer.records();
   summary.cells = model.cells();
+  summary.phases = book.phases;
+  summary.horn_development_times = book.horn_development_times;
   return summary;
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "dunes/breakdown.hpp"
+
 namespace dunes {
 
 std::unique_ptr<Stepper> make_stepper(const SlicedModel& model, const SimulationSettings& s) {
@@ -40,36 +42,115 @@ void Simulation::on_phase_end(Callback f) {
   on_end_.push_back(std::move(f));
 }
 
+void Simulation::on_checkpoint(double interval, double wall_seconds, CheckpointCallback f) {
+  checkpoints_.push_back({interval, wall_seconds, 0.0, 0.0, std::move(f)});
+}
+
 double Simulation::wall_seconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
-void Simulation::check_finite() const {
-  const auto& h = state_.h;
-  for (std::size_t i = 0; i < h.size(); ++i) {
-    if (!std::isfinite(h[i])) {
-      std::ostringstream msg;
-      msg << "the bed elevation became " << h[i] << " at x = " << model_.grid().x_centre(i)
-          << " m (cell " << i << ") at t = " << state_.time << " s after step " << state_.steps
-          << " (dt = " << last_.dt << " s)";
-      throw NumericalError(msg.str());
-    }
+namespace {
+// A schedule's counters, as a checkpoint holds them.
+struct Counters {
+  double interval = 0.0, next = 0.0, origin = 0.0, last = 0.0;
+  long count = 0;
+};
+void serialize_counters(Archive& a, Counters& c) {
+  a("interval", c.interval);
+  a("next", c.next);
+  a("origin", c.origin);
+  a("last", c.last);
+  a("calls", c.count);
+}
+} // namespace
+
+void Simulation::serialize(Archive& a) {
+  a("phase", phase_);
+  a("phase_start", phase_start_);
+  a("phase_end", phase_end_);
+  std::vector<Counters> counters;
+  for (const auto& s : on_time_)
+    counters.push_back({s.interval, s.next, s.origin, s.last, s.count});
+  a.sequence("schedules", counters, serialize_counters);
+  std::vector<double> checkpoint_times;
+  for (const auto& c : checkpoints_)
+    checkpoint_times.push_back(c.next);
+  a("next_checkpoints", checkpoint_times);
+  a("last_step.dt", last_.dt);
+  a("last_step.dt_stability", last_.dt_stability);
+  a("last_step.avalanche_sweeps", last_.avalanche.sweeps);
+  a("last_step.avalanche_moved", last_.avalanche.moved);
+  a("last_step.avalanche_max_slope", last_.avalanche.max_slope);
+  a.part("stepper", *stepper_, [](Archive& part, Stepper& s) { s.serialize(part); });
+  if (!a.is_loading())
+    return;
+  if (counters.size() != on_time_.size() || checkpoint_times.size() != checkpoints_.size())
+    throw ArchiveError("the checkpoint's schedules (" + std::to_string(counters.size()) +
+                       ") are not this run's (" + std::to_string(on_time_.size()) + ")");
+  for (std::size_t k = 0; k < counters.size(); ++k) {
+    if (counters[k].interval != on_time_[k].interval)
+      throw ArchiveError("the checkpoint's schedule " + std::to_string(k + 1) +
+                         " has another interval than this run's");
+    on_time_[k].next = counters[k].next;
+    on_time_[k].origin = counters[k].origin;
+    on_time_[k].last = counters[k].last;
+    on_time_[k].count = counters[k].count;
   }
+  for (std::size_t k = 0; k < checkpoints_.size(); ++k)
+    checkpoints_[k].next = checkpoint_times[k];
+  good_ = state_;
+  good_step_ = last_;
+  resume_ = true;
+}
+
+void Simulation::guard(const std::string& what, std::span<const double> before, bool stepped) {
+  std::ostringstream msg;
+  msg << what << " in step " << good_.steps + 1 << " from t = " << good_.time << " s";
+  if (stepped)
+    msg << " (dt = " << last_.dt << " s)";
+  if (!before.empty()) {
+    const Breakdown b = find_breakdown(model_, before, state_.h);
+    if (b.found)
+      msg << "; the first non-finite term: " << b.term << " = " << b.value << " at "
+          << describe_place(model_, b.at_face, b.index);
+  }
+  msg << ". The last good state is kept: t = " << good_.time << " s after step " << good_.steps;
+  state_ = good_;
+  last_ = good_step_;
+  if (stepped)
+    stepper_->discard_last_step();
+  throw GuardError(msg.str());
 }
 
 void Simulation::step(double target) {
+  // A coupler may change the state between steps (bmi.hpp): that is where the step begins.
+  if (state_.time != good_.time || state_.h != good_.h) {
+    if (first_non_finite(state_.h) < state_.h.size())
+      guard("the bed was given non-finite values between steps", state_.h, false);
+    good_ = state_;
+  }
   if (state_.steps >= settings_.max_steps)
-    throw NumericalError("the run reached time.max_steps = " + std::to_string(settings_.max_steps) +
-                         " at t = " + std::to_string(state_.time) + " s");
-  last_ = stepper_->step(model_, state_, settings_.control, target - state_.time);
+    guard("the run reached time.max_steps = " + std::to_string(settings_.max_steps), {}, false);
+  try {
+    last_ = stepper_->step(model_, state_, settings_.control, target - state_.time);
+  } catch (const NumericalError& e) {
+    guard(std::string("the integrator failed: ") + e.what(), good_.h, true);
+  }
   // Times closer than this count as reached (round-off in t + dt).
   if (std::isfinite(target) &&
       std::abs(state_.time - target) <= 1e-12 * std::max(1.0, std::abs(target)))
     state_.time = target; // land exactly on the event
-  if (!(last_.dt > 0.0) || last_.dt < 1e-14 * std::max(1.0, state_.time))
-    throw NumericalError("the time step collapsed to " + std::to_string(last_.dt) +
-                         " s at t = " + std::to_string(state_.time) + " s");
-  check_finite();
+  if (!(last_.dt > 0.0) || last_.dt < 1e-14 * std::max(1.0, state_.time)) {
+    std::ostringstream what;
+    what << "the time step collapsed to " << last_.dt << " s (stability limit "
+         << last_.dt_stability << " s)";
+    guard(what.str(), good_.h, true);
+  }
+  if (first_non_finite(state_.h) < state_.h.size())
+    guard("the bed became non-finite", good_.h, true);
+  good_ = state_;
+  good_step_ = last_;
   for (auto& f : on_step_)
     f(*this);
 }
@@ -81,62 +162,113 @@ void Simulation::run(double duration) {
 }
 
 void Simulation::run() {
-  for (auto& s : on_time_) {
-    s.origin = s.next = state_.time;
-    s.count = 0;
+  if (!resume_) {
+    for (auto& s : on_time_) {
+      s.origin = s.next = state_.time;
+      s.count = 0;
+    }
+    for (auto& c : checkpoints_)
+      c.next = state_.time + c.interval;
+    phase_ = 0;
+    good_ = state_;
+    good_step_ = last_;
   }
-  for (phase_ = 0; phase_ < phases_.size() && !stop_requested_; ++phase_) {
+  for (auto& c : checkpoints_)
+    c.next_wall = wall_seconds() + c.wall_seconds;
+  for (; phase_ < phases_.size(); ++phase_) {
     const Phase& p = phases_[phase_];
-    model_.set_flow(p.flow);
-    phase_start_ = state_.time;
-    ended_early_ = false;
-    phase_end_ = phase_start_ + p.duration(*this);
-    for (auto& f : on_start_)
-      f(*this);
-    run_phase();
+    const bool resumed = resume_;
+    resume_ = false;
+    if (resumed) { // the model remembers the last moving flow, then takes the phase's
+      for (std::size_t k = 0; k < phase_; ++k)
+        model_.set_flow(phases_[k].flow);
+      model_.set_flow(p.flow);
+    } else {
+      model_.set_flow(p.flow);
+      phase_start_ = state_.time;
+      ended_early_ = false;
+      phase_end_ = phase_start_ + p.duration(*this);
+      for (auto& f : on_start_)
+        f(*this);
+    }
+    const bool stopped = run_phase(phase_ == 0 && !resumed);
     for (auto& f : on_end_)
       f(*this);
+    if (stopped)
+      break;
   }
   phase_ = std::min(phase_, phases_.empty() ? 0 : phases_.size() - 1);
 }
 
-void Simulation::run_phase() {
+void Simulation::fire_due(bool phase_over, double slack) {
+  for (auto& s : on_time_) {
+    if ((phase_over || state_.time + slack >= s.next) && s.last != state_.time) {
+      s.f(*this);
+      s.last = state_.time;
+      while (s.next <= state_.time + slack)
+        s.next = s.origin + static_cast<double>(++s.count) * s.interval;
+    }
+  }
+}
+
+void Simulation::checkpoint_if_due() {
+  for (auto& c : checkpoints_) {
+    const bool by_time = c.interval > 0.0 && state_.time >= c.next;
+    const bool by_wall = c.wall_seconds > 0.0 && wall_seconds() >= c.next_wall;
+    if (!by_time && !by_wall)
+      continue;
+    if (by_time) // counted from the checkpoint: deterministic, as the trajectory is
+      c.next = state_.time + c.interval;
+    if (by_wall)
+      c.next_wall = wall_seconds() + c.wall_seconds;
+    c.f(*this, CheckpointReason::scheduled);
+  }
+}
+
+bool Simulation::run_phase(bool first) {
   const Phase& p = phases_[phase_];
   const double end = phase_end_;
   // Times closer than this count as reached (round-off in t + dt).
   const double slack = 1e-12 * std::max(1.0, std::abs(end));
-  auto fire_due = [&](bool phase_over) {
-    for (auto& s : on_time_) {
-      if ((phase_over || state_.time + slack >= s.next) && s.last != state_.time) {
-        s.f(*this);
-        s.last = state_.time;
-        while (s.next <= state_.time + slack)
-          s.next = s.origin + static_cast<double>(++s.count) * s.interval;
+  if (first)
+    fire_due(false, slack);
+  bool stopped = false;
+  try {
+    while (state_.time + slack < end) {
+      // Between steps: the state, the schedules and the stepper are where a restart resumes.
+      checkpoint_if_due();
+      if (stop_requested_) {
+        for (auto& c : checkpoints_)
+          c.f(*this, CheckpointReason::stop);
+        stopped = true;
+        break;
       }
-    }
-  };
-  if (phase_ == 0)
-    fire_due(false);
-  while (state_.time + slack < end && !stop_requested_) {
-    double target = end;
-    for (const auto& s : on_time_)
-      target = std::min(target, s.next);
-    step(target);
-    const bool over = state_.time + slack >= end;
-    if (!over)
-      fire_due(false);
-    if (!over && p.finished && p.finished(*this)) {
-      ended_early_ = true;
-      break;
-    }
-    const double wall = wall_seconds();
-    for (auto& s : on_wall_)
-      if (wall >= s.next) {
-        s.f(*this);
-        s.next = wall + s.interval;
+      double target = end;
+      for (const auto& s : on_time_)
+        target = std::min(target, s.next);
+      step(target);
+      const bool over = state_.time + slack >= end;
+      if (!over)
+        fire_due(false, slack);
+      if (!over && p.finished && p.finished(*this)) {
+        ended_early_ = true;
+        break;
       }
+      const double wall = wall_seconds();
+      for (auto& s : on_wall_)
+        if (wall >= s.next) {
+          s.f(*this);
+          s.next = wall + s.interval;
+        }
+    }
+  } catch (const GuardError&) {
+    for (auto& c : checkpoints_)
+      c.f(*this, CheckpointReason::guard);
+    fire_due(true, slack); // a final record of the last good state
+    throw;
   }
-  fire_due(true); // every schedule records the end of the phase
+  fire_due(true, slack); // every schedule records the end of the phase
+  return stopped;
 }
 
 } // namespace dunes

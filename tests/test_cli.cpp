@@ -1,13 +1,18 @@
 // The dunes command line, run as a user would: exit codes, messages and files.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <signal.h>
+#include <sstream>
 #include <string>
+#include <unistd.h>
 
 #include "cli_runner.hpp"
+#include "netcdf_compare.hpp"
 #include "scratch_files.hpp"
 
 #include "dunes/reference_docs.hpp"
@@ -149,4 +154,141 @@ TEST(Cli, SigintEndsARunCleanlyWithAFinalRecord) {
                                             "shape = \"file\"\nfile = \"interrupted.nc\"\n")
                                     .string());
   EXPECT_EQ(r.status, 0) << r.output;
+}
+
+namespace {
+
+// A real `dunes run` in the background, its output and messages in `log`.
+pid_t start_run(const std::string& args, const fs::path& log) {
+  const std::string command =
+      "exec " + std::string(DUNES_CLI) + " run " + args + " > " + log.string() + " 2>&1";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// The records of an output another process is writing: opened read-only, without HDF5's lock;
+// 0 while it cannot be read yet.
+std::size_t records_of(const fs::path& out) {
+  try {
+    const dunes::nc::File f(out.string(), dunes::nc::Mode::read);
+    return f.dimension_length("time");
+  } catch (const dunes::nc::Error&) {
+    return 0;
+  }
+}
+
+// Waits (at most a minute) until the output holds `count` records.
+bool wait_for_records(const fs::path& out, std::size_t count) {
+  for (int k = 0; k < 6000; ++k) {
+    if (records_of(out) >= count)
+      return true;
+    usleep(10000);
+  }
+  return false;
+}
+
+int exit_status(pid_t pid) {
+  int raw = 0;
+  waitpid(pid, &raw, 0);
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+}
+
+// A run long enough to be stopped midway (records every 0.5 s of simulated time).
+const char* long_run = "[grid]\nnx = 256\nlength = 1.0\n[initial]\nheight = 0.02\nlength = 0.2\n"
+                       "[output]\nevery = 0.5\n[diagnostics]\nevery = 0.25\n"
+                       "[[flow.phase]]\ndirection = 1\nduration = 40\n"
+                       "[[flow.phase]]\ndirection = -1\nduration = 20\n";
+
+// The printed summary without what differs between runs of the same trajectory.
+std::string summary_lines(const std::string& text) {
+  std::string kept, line;
+  std::istringstream in(text);
+  while (std::getline(in, line))
+    if (line.rfind("run finished", 0) != 0 && line.rfind("output:", 0) != 0)
+      kept += line + "\n";
+  return kept;
+}
+
+} // namespace
+
+TEST(Cli, SigkillLeavesEveryFlushedRecordReadable) {
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1); // to read while the run writes
+  const fs::path scene = write_scene("killed.toml", long_run);
+  const fs::path out = scratch() / "killed.nc";
+  fs::remove(out);
+  const pid_t pid =
+      start_run(scene.string() + " -q --overwrite -o " + out.string(), scratch() / "killed.log");
+  ASSERT_TRUE(wait_for_records(out, 4));
+  kill(pid, SIGKILL);
+  EXPECT_EQ(exit_status(pid), 128 + SIGKILL);
+  // A valid file whose records (at least those seen before the kill) are whole and finite.
+  const dunes::nc::File f(out.string(), dunes::nc::Mode::read);
+  const std::size_t records = f.dimension_length("time");
+  EXPECT_GE(records, 4u);
+  const auto times = dunes::test::read_all(f, f.variable("time"));
+  const auto h = dunes::test::read_all(f, f.variable("h"));
+  ASSERT_EQ(h.size(), records * 256);
+  for (std::size_t r = 0; r < records; ++r)
+    EXPECT_EQ(times[r], 0.5 * static_cast<double>(r));
+  for (double v : h)
+    ASSERT_TRUE(std::isfinite(v));
+}
+
+TEST(Cli, SigtermGivesAFinalRecordAndACheckpointThatARestartFinishes) {
+  const fs::path scene = write_scene("stopped.toml", long_run);
+  const fs::path whole = scratch() / "whole.nc", part = scratch() / "stopped.nc";
+  const auto uninterrupted = run("run " + scene.string() + " -q --overwrite -o " + whole.string());
+  ASSERT_EQ(uninterrupted.status, 0) << uninterrupted.output;
+  fs::remove(part.string() + ".ckpt");
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
+  const pid_t pid =
+      start_run(scene.string() + " -q --overwrite -o " + part.string(), scratch() / "stopped.log");
+  ASSERT_TRUE(wait_for_records(part, 3));
+  kill(pid, SIGTERM);
+  ASSERT_EQ(exit_status(pid), 128 + SIGTERM) << dunes::test::read_file(scratch() / "stopped.log");
+  const std::string log = dunes::test::read_file(scratch() / "stopped.log");
+  EXPECT_NE(log.find("--restart " + part.string() + ".ckpt"), std::string::npos) << log;
+  ASSERT_TRUE(fs::exists(part.string() + ".ckpt"));
+  // The final record is the moment of the stop, after the last scheduled one.
+  const auto times = dunes::test::read_all(part.string(), "time");
+  ASSERT_GE(times.size(), 2u);
+  EXPECT_GT(times.back(), times[times.size() - 2]);
+
+  const auto restarted = run("run " + scene.string() + " -q -o " + part.string() + " --restart " +
+                             part.string() + ".ckpt");
+  ASSERT_EQ(restarted.status, 0) << restarted.output;
+  EXPECT_EQ(summary_lines(restarted.output), summary_lines(uninterrupted.output));
+  EXPECT_EQ(dunes::test::bitwise_difference(whole.string(), part.string()), "");
+}
+
+TEST(Cli, TheGuardExitsWithStatusFourAndKeepsTheLastGoodState) {
+  const fs::path scene = write_scene("runaway.toml", tiny);
+  const fs::path out = scratch() / "runaway.nc";
+  const auto r =
+      run("run " + scene.string() + " -q --overwrite --set time.max_steps=50 -o " + out.string());
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_NE(r.output.find("stopped by the guard: the run reached time.max_steps = 50 in step 51"),
+            std::string::npos)
+      << r.output;
+  const auto steps = dunes::test::read_all(out.string(), "steps");
+  ASSERT_FALSE(steps.empty());
+  EXPECT_EQ(steps.back(), 50.0); // the last good state is the last record
+  // The checkpoint holds it too: a restart with a larger budget (the same trajectory) finishes
+  // the run as one that never stopped; a restart of another scene is refused.
+  const fs::path whole = scratch() / "runaway_whole.nc";
+  const auto uninterrupted = run("run " + scene.string() + " -q --overwrite -o " + whole.string());
+  ASSERT_EQ(uninterrupted.status, 0) << uninterrupted.output;
+  const std::string restart = " -q -o " + out.string() + " --restart " + out.string() + ".ckpt";
+  const auto other = run("run " + scene.string() + restart + " --set time.cfl=0.5");
+  EXPECT_EQ(other.status, 2) << other.output;
+  EXPECT_NE(other.output.find("time.cfl (checkpoint: 0.8, scene: 0.5)"), std::string::npos)
+      << other.output;
+  const auto more = run("run " + scene.string() + restart + " --set time.max_steps=100000");
+  EXPECT_EQ(more.status, 0) << more.output;
+  EXPECT_EQ(summary_lines(more.output), summary_lines(uninterrupted.output));
+  EXPECT_EQ(dunes::test::bitwise_difference(whole.string(), out.string()), "");
 }

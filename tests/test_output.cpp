@@ -93,6 +93,35 @@ TEST(Output, AnExistingFileIsNotOverwrittenSilently) {
   EXPECT_EQ(f.dimension_length("time"), 2u);
 }
 
+TEST(Output, ARestartContinuesTheFileAfterTheRecordsItKeeps) {
+  const Grid1D grid(16, 1.6, Boundary::periodic);
+  const std::string path = temp_path("dunes_output_continued.nc");
+  write_records(path, grid, 5, true);
+  const Scene scene = parse_scene("[grid]\nnx = 16\nlength = 1.6\n", "tiny.toml");
+  std::vector<double> floor(grid.nx, 0.0), h(grid.nx, 0.5), q(grid.nx + 1, 0.0);
+  {
+    OutputWriter out(path, grid, floor, scene, {"dunes run --restart", false, true, 3});
+    EXPECT_EQ(out.records(), 3u);
+    Snapshot s;
+    s.time = 25.0;
+    s.fields = {{"h", h}, {"h_flow", h}, {"tau", h}, {"q", q}, {"slope_angle", h}};
+    out.write(s);
+  }
+  EXPECT_FALSE(std::filesystem::exists(path + ".restart.tmp"));
+  const nc::File f(path, nc::Mode::read);
+  ASSERT_EQ(f.dimension_length("time"), 4u); // the kept three, then the new one
+  std::array<double, 4> t{};
+  const std::array<std::size_t, 1> start{0}, count{4};
+  f.read(f.variable("time"), start, count, t.data());
+  EXPECT_EQ(t, (std::array<double, 4>{0.0, 10.0, 20.0, 25.0}));
+  std::vector<double> kept(grid.nx);
+  const std::array<std::size_t, 2> at{2, 0}, row{1, grid.nx};
+  f.read(f.variable("h"), at, row, kept.data());
+  EXPECT_EQ(kept[3], 0.01 * 2 + 0.001 * 3);
+  // A file with fewer records than the checkpoint kept is not this run's.
+  EXPECT_THROW(OutputWriter(path, grid, floor, scene, {"", false, true, 9}), nc::Error);
+}
+
 TEST(ProfileReader, ReadsTheLastOrAChosenRecord) {
   const Grid1D grid(16, 1.6, Boundary::periodic);
   const auto path = temp_path("dunes_test_profile.nc");

@@ -1,6 +1,7 @@
 // The time loop: exact landing on scheduled times, the end time, and the finite-state guard.
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <vector>
 
 #include "dunes/simulation.hpp"
@@ -135,4 +136,83 @@ TEST(Simulation, ACriterionEndsAPhaseEarly) {
   sim.run();
   EXPECT_TRUE(early);
   EXPECT_LT(sim.state().time, 1.0);
+}
+
+TEST(Simulation, TheGuardStopsANonFiniteRunAndKeepsTheLastGoodState) {
+  SlicedModel model(ring(), std::vector<double>(128, 0.0));
+  State s;
+  s.h = bump(128);
+  Simulation sim(model, s, SimulationSettings{});
+  std::vector<double> good;
+  sim.every_step([&](Simulation& r) {
+    if (r.state().steps == 20) {
+      good = r.state().h;
+      r.state().h[45] = 1e308; // finite, but no transform survives it
+    }
+  });
+  std::vector<std::pair<CheckpointReason, long>> checkpoints;
+  sim.on_checkpoint(0.0, 0.0, [&](Simulation& r, CheckpointReason why) {
+    checkpoints.emplace_back(why, r.state().steps);
+  });
+  std::vector<double> records;
+  sim.every(100.0, [&](Simulation& r) { records.push_back(r.state().time); });
+  try {
+    sim.run(1000.0);
+    FAIL() << "the run went on";
+  } catch (const GuardError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("in step 21"), std::string::npos) << m;
+    // Every term is finite on that bed; its step is not.
+    EXPECT_NE(m.find("the first non-finite term: the bed after the step h (m"), std::string::npos)
+        << m;
+    EXPECT_NE(m.find(" at cell "), std::string::npos) << m;
+    EXPECT_NE(m.find("after step 20"), std::string::npos) << m;
+  }
+  // The state the failing step began from: the injected value is part of it.
+  EXPECT_EQ(sim.state().steps, 20);
+  good[45] = 1e308;
+  EXPECT_EQ(sim.state().h, good);
+  ASSERT_EQ(checkpoints.size(), 1u); // the guard's, with that state
+  EXPECT_EQ(checkpoints[0].first, CheckpointReason::guard);
+  EXPECT_EQ(checkpoints[0].second, 20);
+  ASSERT_EQ(records.size(), 2u); // the start and a final record of the last good state
+  EXPECT_EQ(records[1], sim.state().time);
+}
+
+TEST(Simulation, ALoadedLoopContinuesExactly) {
+  auto make = [](SlicedModel& m) {
+    State s;
+    s.h = bump(128);
+    SimulationSettings settings;
+    settings.integrator = Integrator::bogacki_shampine;
+    return Simulation(m, s, settings);
+  };
+  SlicedModel model_a(ring(), std::vector<double>(128, 0.0));
+  Simulation a = make(model_a);
+  std::optional<Archive> saved;
+  State at_checkpoint;
+  a.every(0.25, [](Simulation&) {});
+  a.on_checkpoint(0.4, 0.0, [&](Simulation& r, CheckpointReason) {
+    if (saved)
+      return;
+    saved = Archive::saving();
+    r.serialize(*saved);
+    at_checkpoint = r.state();
+  });
+  a.run(1.0);
+  ASSERT_TRUE(saved);
+
+  SlicedModel model_b(ring(), std::vector<double>(128, 0.0));
+  State from = at_checkpoint;
+  SimulationSettings settings;
+  settings.integrator = Integrator::bogacki_shampine;
+  Simulation b(model_b, from, settings);
+  b.every(0.25, [](Simulation&) {});
+  b.on_checkpoint(0.4, 0.0, [](Simulation&, CheckpointReason) {});
+  Archive loading = Archive::loading(saved->table(), "memory");
+  b.serialize(loading);
+  b.run(1.0); // the same phase: the loaded one continues
+  EXPECT_EQ(b.state().time, a.state().time);
+  EXPECT_EQ(b.state().steps, a.state().steps);
+  EXPECT_EQ(b.state().h, a.state().h);
 }

@@ -142,8 +142,11 @@ struct DiagnosticsParams {
 
 struct OutputParams {
   std::string file = "dunes_out.nc";
-  double every = 10.0;         // s of simulated time between records
-  double progress_every = 5.0; // s of wall time between log lines
+  double every = 10.0;                // s of simulated time between records
+  double progress_every = 5.0;        // s of wall time between log lines
+  double checkpoint_every = 0.0;      // s of simulated time between checkpoints (0: none)
+  double checkpoint_wall_every = 0.0; // s of wall time between checkpoints (0: none)
+  std::string checkpoint_file;        // empty: "<output file>.ckpt"
 };
 
 struct ModelParams {

@@ -2,6 +2,7 @@
 // Wiring of one run: scene -> initial bed -> model -> simulation with its output writer and
 // progress. The CLI, tests and benchmarks use these; the physics knows nothing of them.
 #include <csignal>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -19,8 +20,14 @@ struct RunOptions {
   std::string command_line; // recorded in the output
   bool progress = true;     // progress lines on stderr
   // Set (e.g. by a signal handler) to end the run cleanly: the current phase ends where it is,
-  // with a final record. May be null.
+  // with a checkpoint and a final record. May be null.
   const volatile std::sig_atomic_t* stop = nullptr;
+  // Ends the run as `stop` does after the first step that reaches this time (s).
+  double stop_at = std::numeric_limits<double>::infinity();
+  // A checkpoint to continue from (io/checkpoint.hpp); empty: start from the scene's bed.
+  std::string restart = {};
+  // Called after every step, before the run's own checks (tests break the state with it).
+  std::function<void(Simulation&)> after_step = {};
 };
 
 struct RunSummary {

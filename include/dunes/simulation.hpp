@@ -2,13 +2,16 @@
 // A Simulation owns the time loop. It runs a schedule of flow phases (each with its flow and its
 // end: a duration fixed when the phase starts, or earlier when a plugged-in criterion says so),
 // shortens steps to land exactly on phase ends and scheduled times, calls plugged-in callbacks
-// (output, diagnostics, progress) on their schedules, and stops a run whose state stops being
-// finite. The model knows only the physics.
+// (output, diagnostics, progress, checkpoints) on their schedules, and stops a run whose state
+// stops being finite (the guard). It saves and loads what it carries between steps, so that a
+// run restarted from a checkpoint continues exactly. The model knows only the physics.
 #include <chrono>
 #include <functional>
 #include <limits>
 #include <memory>
+#include <span>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "dunes/integrators/adaptive.hpp"
@@ -26,6 +29,17 @@ struct Phase {
   // Ends the phase early when it returns true; checked after every step. May be empty.
   std::function<bool(const Simulation&)> finished;
 };
+
+// The guard stopped the run: the state stopped being finite, the step collapsed, the integrator
+// gave up or time.max_steps was reached. The state is back at the last good one (where the
+// failing step began); the message says when, where and which term went wrong first.
+class GuardError : public NumericalError {
+public:
+  using NumericalError::NumericalError;
+};
+
+// Why a checkpoint callback is called.
+enum class CheckpointReason { scheduled, stop, guard };
 
 struct SimulationSettings {
   StepControl control;
@@ -56,6 +70,17 @@ public:
   // Calls `f` when a phase has started (its flow set) and when it has ended.
   void on_phase_start(Callback f);
   void on_phase_end(Callback f);
+  // Calls `f` between steps (after every callback of the last step), once `interval` s of
+  // simulated time or `wall_seconds` of wall-clock time have passed since the last call (0:
+  // never); when a stop was requested, before the phase's closing callbacks; and when the guard
+  // stopped the run, with the last good state, before its final callbacks. These moments are not
+  // landed on, so checkpoints leave the trajectory as it is.
+  using CheckpointCallback = std::function<void(Simulation&, CheckpointReason)>;
+  void on_checkpoint(double interval, double wall_seconds, CheckpointCallback f);
+  // Saves, or loads, what the loop carries between steps beyond the state: the phase with its
+  // start and end, every schedule's counters, the last step and the stepper's memory. After
+  // loading (with the same schedules registered), run() continues where the saving run was.
+  void serialize(Archive& a);
 
   void run();                // the schedule
   void run(double duration); // one phase with the model's current flow
@@ -88,8 +113,13 @@ private:
     long count = 0;
     double last = -std::numeric_limits<double>::infinity(); // time of the last call
   };
-  void run_phase();
-  void check_finite() const;
+  bool run_phase(bool first); // true: ended by a stop request
+  void fire_due(bool phase_over, double slack);
+  void checkpoint_if_due();
+  // Stops the run: says what went wrong (diagnosed from the bed `before` the step, if given),
+  // puts the state back to the last good one (and the stepper, if it `stepped`), throws
+  // GuardError.
+  [[noreturn]] void guard(const std::string& what, std::span<const double> before, bool stepped);
 
   SlicedModel& model_;
   State state_;
@@ -104,6 +134,15 @@ private:
   bool ended_early_ = false;
   std::chrono::steady_clock::time_point start_;
   bool stop_requested_ = false;
+  bool resume_ = false; // loaded: run() continues the loaded phase
+  State good_;          // the state the current step began from (the last good one)
+  StepReport good_step_;
+  struct Checkpoints {
+    double interval = 0.0, wall_seconds = 0.0;
+    double next = 0.0, next_wall = 0.0; // s of simulated and of wall-clock time
+    CheckpointCallback f;
+  };
+  std::vector<Checkpoints> checkpoints_;
 };
 
 } // namespace dunes

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "config_command.hpp"
+#include "dunes/io/checkpoint.hpp"
 #include "dunes/io/netcdf.hpp"
 #include "dunes/run.hpp"
 #include "dunes/simulation.hpp"
@@ -22,6 +23,7 @@ namespace {
 
 constexpr int exit_bad_input = 2;
 constexpr int exit_run_failed = 3;
+constexpr int exit_guard = 4; // the state stopped being finite or the step collapsed
 
 // SIGINT and SIGTERM end a run cleanly (final record written); a second one kills at once.
 volatile std::sig_atomic_t stop_signal = 0;
@@ -133,6 +135,9 @@ int main(int argc, char** argv) {
   run->add_option("--set", overrides, "override a parameter: section.key=value (repeatable)");
   run->add_flag("--overwrite", overwrite, "replace an existing output file");
   run->add_flag("-q,--quiet", quiet, "no progress lines");
+  std::string restart;
+  run->add_option("--restart", restart,
+                  "continue the run of this checkpoint (the scene's output file continues)");
 
   auto* check = app.add_subcommand("check", "check a scene, print its parameters and scales");
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
@@ -173,14 +178,16 @@ int main(int argc, char** argv) {
     }
     std::signal(SIGINT, on_stop_signal);
     std::signal(SIGTERM, on_stop_signal);
-    const dunes::RunSummary summary =
-        dunes::run_scene(scene, {output_path, overwrite, joined(argc, argv), !quiet, &stop_signal});
+    dunes::RunOptions options{output_path, overwrite, joined(argc, argv), !quiet, &stop_signal};
+    options.restart = restart;
+    const dunes::RunSummary summary = dunes::run_scene(scene, options);
     print_summary(summary);
     if (summary.interrupted) {
       std::fprintf(stderr,
                    "dunes: interrupted by signal %d at t = %g s; %s holds every record "
-                   "up to then\n",
-                   int(stop_signal), summary.end_time, summary.output_path.c_str());
+                   "up to then; --restart %s continues the run\n",
+                   int(stop_signal), summary.end_time, summary.output_path.c_str(),
+                   dunes::checkpoint_path(scene.params, summary.output_path).c_str());
       return 128 + int(stop_signal);
     }
     return 0;
@@ -190,6 +197,12 @@ int main(int argc, char** argv) {
   } catch (const dunes::nc::Error& e) {
     std::fprintf(stderr, "dunes: error: %s\n", e.what());
     return exit_bad_input;
+  } catch (const dunes::ArchiveError& e) {
+    std::fprintf(stderr, "dunes: error: %s\n", e.what());
+    return exit_bad_input;
+  } catch (const dunes::GuardError& e) {
+    std::fprintf(stderr, "dunes: the run was stopped by the guard: %s\n", e.what());
+    return exit_guard;
   } catch (const dunes::NumericalError& e) {
     std::fprintf(stderr, "dunes: the run failed: %s\n", e.what());
     return exit_run_failed;

@@ -14,6 +14,12 @@ void NeverEroded::update(std::span<const double> h) {
     lowest_[i] = std::min(lowest_[i], h[i]);
 }
 
+void NeverEroded::serialize(Archive& a) {
+  a("initial", initial_);
+  a("lowest", lowest_);
+  a("floor", floor_);
+}
+
 double NeverEroded::fraction() const {
   double kept = 0.0, total = 0.0;
   for (std::size_t i = 0; i < initial_.size(); ++i) {

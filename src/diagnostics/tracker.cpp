@@ -105,6 +105,66 @@ bool DuneTracker::steady_now() {
   return plateau_.has_value();
 }
 
+void serialize(Archive& a, DuneSample& s) {
+  a("time", s.time);
+  a("phase", s.phase);
+  a("shape.found", s.shape.found);
+  a("shape.crest_x", s.shape.crest_x);
+  a("shape.height", s.shape.height);
+  a("shape.length", s.shape.length);
+  a("shape.stoss", s.shape.stoss);
+  a("shape.upstream_x", s.shape.upstream_x);
+  a("shape.downstream_x", s.shape.downstream_x);
+  a("shape.base", s.shape.base);
+  a("Z_over_L", s.Z_over_L);
+  a("Lstoss_over_L", s.Lstoss_over_L);
+  a("crest_position", s.crest_position);
+  a("displacement", s.displacement);
+  a("speed", s.speed);
+  a("turnover", s.turnover);
+  a("t_c", s.t_c);
+  a("never_eroded", s.never_eroded);
+  a("overlap", s.overlap);
+}
+
+void serialize(Archive& a, PhaseSummary& p) {
+  a("index", p.index);
+  a("direction", p.direction);
+  a("u_star", p.u_star);
+  a("start", p.start);
+  a("end", p.end);
+  a("steady", p.steady);
+  a("development_time", p.development_time);
+  a("detected_at", p.detected_at);
+  a("L_eq", p.L_eq);
+  a("t_c", p.t_c);
+  a.part("last", p.last, [](Archive& part, DuneSample& s) { serialize(part, s); });
+  a.part("developed", p.developed, [](Archive& part, DuneSample& s) { serialize(part, s); });
+}
+
+void DuneTracker::serialize(Archive& a) {
+  a("flow.u_star", flow_.u_star);
+  a("flow.direction", flow_.direction);
+  a("last_direction", last_direction_);
+  a("phase", phase_);
+  a("phase_start", phase_start_);
+  a("phase_initial", phase_initial_);
+  a("initial_crest", initial_crest_);
+  a.optional("never_eroded", never_eroded_,
+             [](Archive& part, NeverEroded& n) { n.serialize(part); });
+  a.sequence("samples", samples_, [](Archive& part, DuneSample& s) { dunes::serialize(part, s); });
+  a("phase_first_sample", phase_first_sample_);
+  a("unwrapped", unwrapped_);
+  a("last_raw", last_raw_);
+  a("phase_origin", phase_origin_);
+  a("have_position", have_position_);
+  a.optional("plateau", plateau_, [](Archive& part, Plateau& p) {
+    part("detected", p.detected);
+    part("start", p.start);
+  });
+  a("checked_samples", checked_samples_);
+}
+
 PhaseSummary DuneTracker::end_phase(double time) {
   PhaseSummary p;
   p.index = phase_;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 
@@ -16,7 +17,10 @@ namespace dunes {
 OutputWriter::OutputWriter(const std::string& path, const Grid1D& grid,
                            std::span<const double> floor, const Scene& scene, const RunInfo& info,
                            std::size_t ny, double width)
-    : file_(path, info.overwrite ? nc::Mode::overwrite : nc::Mode::create_new), ny_(ny) {
+    : path_(path),
+      file_(info.continuing ? path + ".restart.tmp" : path,
+            info.overwrite || info.continuing ? nc::Mode::overwrite : nc::Mode::create_new),
+      ny_(ny) {
   const int time_dim = file_.define_dimension("time", 0);
   const int x_dim = file_.define_dimension("x", grid.nx);
   const int face_dim = file_.define_dimension("x_face", grid.nx + 1);
@@ -103,6 +107,38 @@ OutputWriter::OutputWriter(const std::string& path, const Grid1D& grid,
   } else {
     file_.write(floor_var, start, n_cells, floor.data());
   }
+  file_.sync();
+  if (info.continuing) {
+    copy_records(path, info.continued_records);
+    std::filesystem::rename(file_.path(), path); // the open file stays open under its new name
+  }
+}
+
+void OutputWriter::copy_records(const std::string& from, std::size_t count) {
+  const nc::File old(from, nc::Mode::read);
+  const std::size_t held = old.dimension_length("time");
+  if (held < count)
+    throw nc::Error(from + ": holds " + std::to_string(held) + " records, but the checkpoint " +
+                    "continues after " + std::to_string(count) + " (is it this run's output?)");
+  std::vector<std::pair<int, int>> pairs{{old.variable("time"), time_var_}}; // (old, new)
+  for (const auto& [name, var] : vars_)
+    pairs.emplace_back(old.variable(name), var);
+  std::vector<double> values;
+  for (std::size_t r = 0; r < count; ++r) {
+    for (const auto& [from_var, to_var] : pairs) {
+      std::vector<std::size_t> start(old.variable_shape(from_var).size(), 0), extent;
+      extent = old.variable_shape(from_var);
+      start[0] = r;
+      extent[0] = 1;
+      std::size_t n = 1;
+      for (std::size_t e : extent)
+        n *= e;
+      values.resize(n);
+      old.read(from_var, start, extent, values.data());
+      file_.write(to_var, start, extent, values.data());
+    }
+  }
+  records_ = count;
   file_.sync();
 }
 

@@ -391,6 +391,16 @@ std::vector<ParamSpec> build_table() {
     real("output", "progress_every", "s", 5.0, 5.0, positive(1e9),
          "wall-clock time between progress lines", "",
          [](Scene& p) -> double& { return p.output.progress_every; }),
+    real("output", "checkpoint_every", "s", 0.0, 0.0, non_negative(1e12),
+         "simulated time between checkpoints, from which `dunes run --restart` continues the "
+         "run exactly (0: none; a stop by signal or by the guard writes one too)", "",
+         [](Scene& p) -> double& { return p.output.checkpoint_every; }),
+    real("output", "checkpoint_wall_every", "s", 0.0, 0.0, non_negative(1e9),
+         "wall-clock time between checkpoints (0: none)", "",
+         [](Scene& p) -> double& { return p.output.checkpoint_wall_every; }),
+    text("output", "checkpoint_file", "",
+         "checkpoint file (empty: the output file's name with .ckpt appended)",
+         [](Scene& p) -> std::string& { return p.output.checkpoint_file; }),
   };
   // clang-format on
 }

@@ -3,6 +3,8 @@
 #include <span>
 #include <vector>
 
+#include "dunes/io/archive.hpp"
+
 namespace dunes {
 
 // (1) The never-eroded fraction: grains below the lowest surface ever reached at each point were
@@ -10,9 +12,11 @@ namespace dunes {
 // z_min(x) = min over past times of h. Updated after every step.
 class NeverEroded {
 public:
+  NeverEroded() = default;
   NeverEroded(std::span<const double> h0, std::span<const double> floor);
   void update(std::span<const double> h);
   double fraction() const;
+  void serialize(Archive& a); // for checkpoints
 
 private:
   std::vector<double> initial_, lowest_, floor_;

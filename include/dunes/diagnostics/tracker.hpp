@@ -10,6 +10,7 @@
 #include "dunes/diagnostics/static_fraction.hpp"
 #include "dunes/diagnostics/steady.hpp"
 #include "dunes/grid.hpp"
+#include "dunes/io/archive.hpp"
 #include "dunes/model.hpp"
 
 namespace dunes {
@@ -51,6 +52,10 @@ struct PhaseSummary {
   DuneSample developed;          // the sample at the plateau start (the last one if none)
 };
 
+// The fields of a sample and of a phase's summary, for checkpoints.
+void serialize(Archive& a, DuneSample& s);
+void serialize(Archive& a, PhaseSummary& p);
+
 class DuneTracker {
 public:
   DuneTracker(const Grid1D& grid, std::span<const double> floor, const TrackerSettings& s);
@@ -66,6 +71,8 @@ public:
   std::optional<Plateau> plateau() const;
   const std::vector<DuneSample>& samples() const { return samples_; }
   double time_scale(double length) const; // t_c (s) of the current flow for a dune length (m)
+  // Saves or loads everything it has followed so far (for checkpoints).
+  void serialize(Archive& a);
 
 private:
   Grid1D grid_;

@@ -36,13 +36,20 @@ public:
 
   StepReport step(SlicedModel& model, State& state, const StepControl& control,
                   double dt_limit) override;
+  void serialize(Archive& a) override;
+  void discard_last_step() override;
 
   // Callbacks of the integrator (C interface); not for other callers.
   int right_hand_side(const double* cover, double* rate);
   double stability_limit() const;
 
 private:
-  void start(const State& state);
+  // (Re)creates the integrator at time t from y (cover + margin, then sand in and out) with a
+  // first step of `first` s: the anchor that a restart replays from.
+  void begin(double t, const std::vector<double>& y, double first);
+  void begin(const State& state);
+  // Rebuilds the integrator of a loaded checkpoint: from the anchor, the same steps again.
+  void replay();
   AdaptiveSettings settings_;
   double margin_;                        // m, see above
   SlicedModel* model_ = nullptr;         // during step()
@@ -51,12 +58,21 @@ private:
   void* y_ = nullptr;                    // N_Vector: cover (m) of every cell, then sand in, out
   void* constraints_ = nullptr;          // N_Vector
   void* memory_ = nullptr;               // ERKStep memory
-  bool started_ = false;
   double restart_step_ = 0.0; // the step reached before a projection restarted the integrator
   double first_step_ = 0.0;   // the explicit scheme's step at the start (s)
   Flow flow_;                 // the flow of the last step
   long evaluations_ = 0;
   std::vector<double> h_, q_, dhdt_;
+  // The integrator's memory (its step-size history, the last stage it reuses) is rebuilt on a
+  // restart by replaying the steps since it was created, from the anchor: so it is re-created at
+  // least every `max_replay` steps.
+  static constexpr std::size_t max_replay = 200;
+  double anchor_time_ = 0.0, anchor_step_ = 0.0; // s
+  std::vector<double> anchor_y_;
+  std::vector<double> limits_;    // dt_limit (s) of each step since the anchor
+  std::vector<double> reached_y_; // loaded: where the replay must arrive
+  bool recorded_ = false;         // the last step is in limits_
+  bool replay_ = false;           // loaded: replay before the next step
 };
 
 } // namespace dunes

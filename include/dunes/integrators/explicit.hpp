@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "dunes/io/archive.hpp"
 #include "dunes/model.hpp"
 
 namespace dunes {
@@ -28,6 +29,17 @@ struct State {
   long steps = 0;
   long flux_evaluations = 0;
 };
+
+// Every field of the State by name, for checkpoints (io/checkpoint.hpp): `visit(name, field)`
+// for each. A field added to State is added here too, or a restart would lose it.
+template <class Visit> void for_each_field(State& s, Visit&& visit) {
+  visit("time", s.time);
+  visit("h", s.h);
+  visit("sand_in", s.sand_in);
+  visit("sand_out", s.sand_out);
+  visit("steps", s.steps);
+  visit("flux_evaluations", s.flux_evaluations);
+}
 
 struct StepControl {
   double cfl = 0.8;       // fraction of the linear stability limit (physics/stability.hpp)
@@ -55,6 +67,11 @@ public:
   virtual ~Stepper() = default;
   virtual StepReport step(SlicedModel& model, State& state, const StepControl& control,
                           double dt_limit) = 0;
+  // Saves or loads what the scheme carries from one step to the next beyond the State, so that a
+  // restart continues exactly (nothing for a scheme without memory).
+  virtual void serialize(Archive&) {}
+  // Forgets the last step: the caller has put the state back to where that step began.
+  virtual void discard_last_step() {}
 };
 
 class ExplicitStepper final : public Stepper {

@@ -25,6 +25,10 @@ struct Snapshot {
 struct RunInfo {
   std::string command_line;
   bool overwrite = false;
+  // A restarted run continues the file at the path: its first `continued_records` records are
+  // kept, the rest dropped. (The continued file is written beside it and renamed over it.)
+  bool continuing = false;
+  std::size_t continued_records = 0;
 };
 
 class OutputWriter {
@@ -38,10 +42,12 @@ public:
   // Adds (or replaces) a global attribute after the records began, e.g. a phase's summary.
   void put_global(const std::string& name, double value);
   std::size_t records() const { return records_; }
-  const std::string& path() const { return file_.path(); }
+  const std::string& path() const { return path_; }
 
 private:
   int variable(std::string_view name) const;
+  void copy_records(const std::string& from, std::size_t count);
+  std::string path_;
   nc::File file_;
   int time_var_ = -1;
   std::vector<std::pair<std::string, int>> vars_;

@@ -1,0 +1,137 @@
+#include "dunes/io/checkpoint.hpp"
+
+#include <fcntl.h>
+#include <netcdf.h>
+#include <unistd.h>
+
+#include <array>
+#include <filesystem>
+#include <sstream>
+
+#include "dunes/io/netcdf.hpp"
+#include "dunes/version.hpp"
+
+namespace dunes {
+
+namespace {
+constexpr const char* format_name = "dunes checkpoint 1";
+
+bool leaves_trajectory(const std::string& key) {
+  for (const char* k : {"output.file", "output.progress_every", "output.checkpoint_every",
+                        "output.checkpoint_wall_every", "output.checkpoint_file", "time.max_steps"})
+    if (key == k)
+      return true;
+  return false;
+}
+
+// The written data reach the disk before the rename makes them the checkpoint.
+void flush_to_disk(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+} // namespace
+
+std::string checkpoint_path(const SceneParams& p, const std::string& output_path) {
+  return p.output.checkpoint_file.empty() ? output_path + ".ckpt" : p.output.checkpoint_file;
+}
+
+std::string trajectory_fingerprint(const Scene& scene) {
+  std::string out;
+  for (const auto& [key, value] : scene.effective())
+    if (!leaves_trajectory(key))
+      out += key + " = " + value + "\n";
+  return out;
+}
+
+void write_checkpoint(const std::string& path, const Archive& archive, const Scene& scene) {
+  const std::string temporary = path + ".tmp";
+  {
+    nc::File file(temporary, nc::Mode::overwrite);
+    file.put_attribute(nc::global, "format", format_name);
+    file.put_attribute(nc::global, "source", version_string());
+    file.put_attribute(nc::global, "scene_file", scene.source);
+    file.put_attribute(nc::global, "trajectory_parameters", trajectory_fingerprint(scene));
+    std::vector<std::pair<int, const std::vector<double>*>> vars;
+    for (const auto& [name, values] : archive.table()) {
+      const int dim = file.define_dimension(name + ".length", values.size());
+      vars.emplace_back(file.define_variable(name, NC_DOUBLE, {dim}), &values);
+    }
+    file.end_definitions();
+    for (const auto& [var, values] : vars) {
+      const std::array<std::size_t, 1> start{0}, count{values->size()};
+      if (!values->empty())
+        file.write(var, start, count, values->data());
+    }
+  }
+  flush_to_disk(temporary);
+  std::filesystem::rename(temporary, path);
+}
+
+namespace {
+// The first line where two fingerprints differ, as "key (checkpoint: a, scene: b)".
+std::string first_difference(const std::string& saved, const std::string& now) {
+  std::istringstream a(saved), b(now);
+  std::string la, lb;
+  while (true) {
+    const bool more_a = static_cast<bool>(std::getline(a, la));
+    const bool more_b = static_cast<bool>(std::getline(b, lb));
+    if (!more_a && !more_b)
+      return "";
+    if (more_a && more_b && la == lb)
+      continue;
+    if (!more_a)
+      return lb + " (not in the checkpoint)";
+    if (!more_b)
+      return la + " (only in the checkpoint)";
+    const std::string key = la.substr(0, la.find(" = "));
+    if (key == lb.substr(0, lb.find(" = ")))
+      return key + " (checkpoint: " + la.substr(key.size() + 3) +
+             ", scene: " + lb.substr(key.size() + 3) + ")";
+    return la + " (checkpoint) against " + lb + " (scene)";
+  }
+}
+} // namespace
+
+Archive read_checkpoint(const std::string& path, const Scene& scene) {
+  const nc::File file(path, nc::Mode::read);
+  if (file.text_attribute(nc::global, "format") != format_name)
+    throw SceneError(path + ": not a dunes checkpoint (no format \"" + format_name + "\")");
+  const std::string difference = first_difference(
+      file.text_attribute(nc::global, "trajectory_parameters"), trajectory_fingerprint(scene));
+  if (!difference.empty())
+    throw SceneError(path + ": the checkpoint is of another scene than " + scene.source + ": " +
+                     difference +
+                     "; a restart may change only output.file, output.checkpoint_file, the "
+                     "progress and checkpoint intervals and time.max_steps");
+  int count = 0;
+  file.check(nc_inq_nvars(file.id(), &count), "counting variables");
+  Archive::Table table;
+  for (int var = 0; var < count; ++var) {
+    std::array<char, NC_MAX_NAME + 1> name{};
+    file.check(nc_inq_varname(file.id(), var, name.data()), "variable name");
+    const auto shape = file.variable_shape(var);
+    std::vector<double> values(shape.empty() ? 1 : shape[0]);
+    const std::array<std::size_t, 1> start{0}, n{values.size()};
+    if (!values.empty())
+      file.read(var, start, n, values.data());
+    table.emplace(name.data(), std::move(values));
+  }
+  return Archive::loading(std::move(table), path);
+}
+
+void serialize(Archive& a, RunRecords& r) {
+  a("horn_times", r.horn_times);
+  a("horn_lengths", r.horn_lengths);
+  a("record_phase", r.record_phase);
+  a("record_time", r.record_time);
+  a.sequence("phases", r.phases, [](Archive& part, PhaseSummary& p) { serialize(part, p); });
+  a("horn_development_times", r.horn_development_times);
+  a("horn_length_at_end", r.horn_length_at_end);
+  a("initial_volume", r.initial_volume);
+  a("records", r.records);
+}
+
+} // namespace dunes

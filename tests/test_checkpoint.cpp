@@ -1,0 +1,209 @@
+// Checkpoints and restarts: a run stopped at a checkpoint and restarted from it ends with the
+// same output, bit for bit, and the same summary as the run that was never stopped; a restart
+// of another scene is refused; and the guard's checkpoint holds the last good state.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <string>
+
+#include "netcdf_compare.hpp"
+#include "scratch_files.hpp"
+
+#include "dunes/io/checkpoint.hpp"
+#include "dunes/run.hpp"
+
+using namespace dunes;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Two phases, the first ending when the dune is steady (near t = 8 s), the second reversed.
+const std::string two_phases = "[output]\nevery = 1\ncheckpoint_every = 2.5\n"
+                               "[diagnostics]\nevery = 0.25\n"
+                               "[[flow.phase]]\ndirection = 1\nsteady = true\nmax_duration = 12\n"
+                               "[[flow.phase]]\ndirection = -1\nduration = 4\n";
+const std::string profile = "[grid]\nnx = 128\nlength = 1.0\n[initial]\nshape = \"heap\"\n"
+                            "height = 0.02\nlength = 0.2\ncentre = 0.3\n";
+const std::string sliced = "[grid]\nnx = 64\nlength = 1.0\n[slices]\nny = 8\nwidth = 0.2\n"
+                           "[initial]\nshape = \"cone\"\nheight = 0.02\nradius = 0.1\n";
+
+fs::path scratch() {
+  return test::scratch_dir("dunes_checkpoint_test");
+}
+
+RunOptions quiet(const fs::path& out) {
+  RunOptions o;
+  o.output_path = out.string();
+  o.overwrite = true;
+  o.progress = false;
+  return o;
+}
+
+// Everything a summary says but the wall time and the output's name.
+void expect_same_summary(const RunSummary& a, const RunSummary& b) {
+  EXPECT_EQ(a.end_time, b.end_time);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.initial_volume, b.initial_volume);
+  EXPECT_EQ(a.final_volume, b.final_volume);
+  EXPECT_EQ(a.sand_in, b.sand_in);
+  EXPECT_EQ(a.sand_out, b.sand_out);
+  EXPECT_EQ(a.mass_error, b.mass_error);
+  EXPECT_EQ(a.records, b.records);
+  ASSERT_EQ(a.phases.size(), b.phases.size());
+  for (std::size_t k = 0; k < a.phases.size(); ++k) {
+    Archive x = Archive::saving(), y = Archive::saving();
+    PhaseSummary pa = a.phases[k], pb = b.phases[k];
+    serialize(x, pa);
+    serialize(y, pb);
+    for (const auto& [name, values] : x.table()) // NaN included: compare the bits
+      EXPECT_EQ(std::memcmp(values.data(), y.table().at(name).data(), sizeof(double)), 0)
+          << "phase " << k + 1 << " " << name;
+  }
+  ASSERT_EQ(a.horn_development_times.size(), b.horn_development_times.size());
+  for (std::size_t k = 0; k < a.horn_development_times.size(); ++k)
+    EXPECT_EQ(
+        std::memcmp(&a.horn_development_times[k], &b.horn_development_times[k], sizeof(double)), 0);
+}
+
+struct RestartCase {
+  const char* name;
+  const std::string* bed;
+  const char* integrator;
+  double stop_at; // s: in the first phase or in the second
+};
+
+class Restart : public testing::TestWithParam<RestartCase> {};
+
+} // namespace
+
+TEST_P(Restart, ContinuesBitForBit) {
+  const RestartCase& c = GetParam();
+  const Scene scene = parse_scene(*c.bed + two_phases, c.name,
+                                  {std::string("time.integrator=\"") + c.integrator + "\""});
+  const fs::path full = scratch() / (std::string(c.name) + "_full.nc");
+  const fs::path part = scratch() / (std::string(c.name) + "_part.nc");
+  fs::remove(part.string() + ".ckpt");
+  const RunSummary whole = run_scene(scene, quiet(full));
+  ASSERT_EQ(whole.phases.size(), 2u);
+  ASSERT_TRUE(whole.phases[0].steady) << "the first phase must end on its plateau";
+
+  RunOptions stopping = quiet(part);
+  stopping.stop_at = c.stop_at;
+  const RunSummary stopped = run_scene(scene, stopping);
+  ASSERT_TRUE(stopped.interrupted);
+  ASSERT_LT(stopped.end_time, whole.end_time);
+  const std::string checkpoint = part.string() + ".ckpt";
+  ASSERT_TRUE(fs::exists(checkpoint));
+  EXPECT_FALSE(fs::exists(checkpoint + ".tmp"));
+
+  RunOptions restarting = quiet(part);
+  restarting.overwrite = false; // the output continues: no overwrite asked for
+  restarting.restart = checkpoint;
+  const RunSummary restarted = run_scene(scene, restarting);
+  EXPECT_FALSE(restarted.interrupted);
+  expect_same_summary(whole, restarted);
+  EXPECT_EQ(test::bitwise_difference(full.string(), part.string()), "");
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ProfileAndSlices, Restart,
+    testing::Values(RestartCase{"profile_rk3_phase1", &profile, "ssp_rk3", 3.3},
+                    RestartCase{"profile_rk3_phase2", &profile, "ssp_rk3", 9.1},
+                    RestartCase{"profile_bs_phase1", &profile, "bogacki_shampine", 3.3},
+                    RestartCase{"profile_bs_phase2", &profile, "bogacki_shampine", 9.6},
+                    RestartCase{"sliced_rk3_phase1", &sliced, "ssp_rk3", 4.2},
+                    RestartCase{"sliced_bs_phase2", &sliced, "bogacki_shampine", 10.1}),
+    [](const testing::TestParamInfo<RestartCase>& i) { return std::string(i.param.name); });
+
+TEST(Checkpoint, ARestartOfAnotherSceneIsRefusedButOutputKeysMayChange) {
+  const Scene scene = parse_scene(profile + two_phases, "first.toml");
+  const fs::path out = scratch() / "refused.nc";
+  RunOptions o = quiet(out);
+  o.stop_at = 1.0;
+  run_scene(scene, o);
+  const std::string checkpoint = out.string() + ".ckpt";
+  // Another step control computes another run.
+  const Scene other = parse_scene(profile + two_phases, "other.toml", {"time.cfl=0.5"});
+  try {
+    read_checkpoint(checkpoint, other);
+    FAIL() << "a checkpoint of another scene was accepted";
+  } catch (const SceneError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(checkpoint), std::string::npos) << m;
+    EXPECT_NE(m.find("time.cfl (checkpoint: 0.8, scene: 0.5)"), std::string::npos) << m;
+  }
+  // Where the output goes and how often checkpoints are written do not change the run.
+  const Scene moved = parse_scene(profile + two_phases, "moved.toml",
+                                  {"output.file=\"elsewhere.nc\"", "output.checkpoint_every=7",
+                                   "output.checkpoint_wall_every=60"});
+  EXPECT_NO_THROW(read_checkpoint(checkpoint, moved));
+  EXPECT_NE(trajectory_fingerprint(scene), trajectory_fingerprint(other));
+  EXPECT_EQ(trajectory_fingerprint(scene), trajectory_fingerprint(moved));
+}
+
+TEST(Checkpoint, AFreshRunNeverReplacesACheckpointSilently) {
+  const Scene scene = parse_scene(profile + "[time]\nduration = 0.5\n", "fresh.toml");
+  const fs::path out = scratch() / "fresh.nc";
+  const std::string checkpoint = out.string() + ".ckpt";
+  test::write_file(checkpoint, "an earlier run's checkpoint");
+  fs::remove(out);
+  RunOptions o = quiet(out);
+  o.overwrite = false;
+  try {
+    run_scene(scene, o);
+    FAIL() << "an existing checkpoint was ignored";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("--restart " + checkpoint), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out)); // refused before the output was opened
+  EXPECT_EQ(test::read_file(checkpoint), "an earlier run's checkpoint");
+}
+
+TEST(Checkpoint, ScheduledCheckpointsLeaveTheTrajectoryAsItIs) {
+  const fs::path with = scratch() / "with.nc", without = scratch() / "without.nc";
+  const RunSummary a = run_scene(parse_scene(profile + two_phases, "with.toml"), quiet(with));
+  const RunSummary b =
+      run_scene(parse_scene(profile + two_phases, "without.toml", {"output.checkpoint_every=0"}),
+                quiet(without));
+  expect_same_summary(a, b);
+  EXPECT_EQ(test::bitwise_difference(with.string(), without.string()), "");
+}
+
+TEST(Checkpoint, TheGuardKeepsTheLastGoodStateInTheOutputAndTheCheckpoint) {
+  const Scene scene = parse_scene(profile + two_phases, "broken.toml");
+  const fs::path out = scratch() / "broken.nc";
+  RunOptions o = quiet(out);
+  std::vector<double> last_good;
+  double last_good_time = 0.0;
+  o.after_step = [&](Simulation& s) {
+    if (s.state().steps == 400) { // the bed breaks after this step, outside the time loop
+      last_good = s.state().h;
+      last_good_time = s.state().time;
+      s.state().h[37] = std::numeric_limits<double>::quiet_NaN();
+    }
+  };
+  try {
+    run_scene(scene, o);
+    FAIL() << "a non-finite bed went unnoticed";
+  } catch (const GuardError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("non-finite"), std::string::npos) << m;
+    EXPECT_NE(m.find("in step 401"), std::string::npos) << m;
+    EXPECT_NE(m.find("the bed before the step h (m) = nan at cell 37"), std::string::npos) << m;
+    EXPECT_NE(m.find(out.string() + ".ckpt"), std::string::npos) << m;
+  }
+  // The output's last record and the checkpoint both hold the last good state.
+  const auto times = test::read_all(out.string(), "time");
+  const auto h = test::read_all(out.string(), "h");
+  ASSERT_FALSE(times.empty());
+  EXPECT_EQ(times.back(), last_good_time);
+  const std::vector<double> last_record(h.end() - static_cast<long>(last_good.size()), h.end());
+  EXPECT_EQ(last_record, last_good);
+  const Archive a = read_checkpoint(out.string() + ".ckpt", scene);
+  EXPECT_EQ(a.table().at("state.h"), last_good);
+  EXPECT_EQ(a.table().at("state.time").at(0), last_good_time);
+  EXPECT_EQ(a.table().at("state.steps").at(0), 400.0);
+}
