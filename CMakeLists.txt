@@ -68,6 +68,7 @@ add_library(dunes_core
   src/io/output.cpp
   src/io/profile_reader.cpp
   src/run.cpp
+  src/run_summary.cpp
   src/bmi.cpp
   src/check.cpp
   src/reference_docs.cpp

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <ostream>
 #include <string>
 
 #include "netcdf_compare.hpp"
@@ -74,6 +75,10 @@ struct RestartCase {
   const char* integrator;
   double stop_at; // s: in the first phase or in the second
 };
+
+void PrintTo(const RestartCase& c, std::ostream* out) {
+  *out << c.name;
+}
 
 class Restart : public testing::TestWithParam<RestartCase> {};
 
@@ -193,7 +198,6 @@ TEST(Checkpoint, TheGuardKeepsTheLastGoodStateInTheOutputAndTheCheckpoint) {
     EXPECT_NE(m.find("non-finite"), std::string::npos) << m;
     EXPECT_NE(m.find("in step 401"), std::string::npos) << m;
     EXPECT_NE(m.find("the bed before the step h (m) = nan at cell 37"), std::string::npos) << m;
-    EXPECT_NE(m.find(out.string() + ".ckpt"), std::string::npos) << m;
   }
   // The output's last record and the checkpoint both hold the last good state.
   const auto times = test::read_all(out.string(), "time");

@@ -243,6 +243,7 @@ TEST(Cli, SigtermGivesAFinalRecordAndACheckpointThatARestartFinishes) {
   const fs::path whole = scratch() / "whole.nc", part = scratch() / "stopped.nc";
   const auto uninterrupted = run("run " + scene.string() + " -q --overwrite -o " + whole.string());
   ASSERT_EQ(uninterrupted.status, 0) << uninterrupted.output;
+  fs::remove(part); // records of an earlier run would be taken for this one's
   fs::remove(part.string() + ".ckpt");
   setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
   const pid_t pid =

@@ -201,7 +201,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dunes: error: %s\n", e.what());
     return exit_bad_input;
   } catch (const dunes::GuardError& e) {
-    std::fprintf(stderr, "dunes: the run was stopped by the guard: %s\n", e.what());
+    const dunes::Scene scene = dunes::load_scene(scene_path, overrides);
+    const std::string out = output_path.empty() ? scene.params.output.file : output_path;
+    std::fprintf(stderr,
+                 "dunes: the run was stopped by the guard: %s, in the last record of %s "
+                 "and in the checkpoint %s\n",
+                 e.what(), out.c_str(), dunes::checkpoint_path(scene.params, out).c_str());
     return exit_guard;
   } catch (const dunes::NumericalError& e) {
     std::fprintf(stderr, "dunes: the run failed: %s\n", e.what());
