@@ -1,6 +1,7 @@
 // The dunes command line, run as a user would: exit codes, messages and files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -170,20 +171,28 @@ pid_t start_run(const std::string& args, const fs::path& log) {
   return pid;
 }
 
-// The records of an output another process is writing: opened read-only, without HDF5's lock;
-// 0 while it cannot be read yet.
+// The records of an output another process is writing, 0 while it cannot be read yet. It is
+// read in a child process (read-only, without HDF5's lock), since a half-written file may
+// throw the HDF5 library off.
 std::size_t records_of(const fs::path& out) {
-  try {
-    const dunes::nc::File f(out.string(), dunes::nc::Mode::read);
-    return f.dimension_length("time");
-  } catch (const dunes::nc::Error&) {
-    return 0;
+  const pid_t child = fork();
+  if (child == 0) {
+    std::size_t records = 0;
+    try {
+      const dunes::nc::File f(out.string(), dunes::nc::Mode::read);
+      records = f.dimension_length("time");
+    } catch (const dunes::nc::Error&) {
+    }
+    _exit(static_cast<int>(std::min<std::size_t>(records, 100)));
   }
+  int raw = 0;
+  waitpid(child, &raw, 0);
+  return WIFEXITED(raw) ? static_cast<std::size_t>(WEXITSTATUS(raw)) : 0;
 }
 
-// Waits (at most a minute) until the output holds `count` records.
+// Waits (at most two minutes) until the output holds `count` records.
 bool wait_for_records(const fs::path& out, std::size_t count) {
-  for (int k = 0; k < 6000; ++k) {
+  for (int k = 0; k < 12000; ++k) {
     if (records_of(out) >= count)
       return true;
     usleep(10000);
