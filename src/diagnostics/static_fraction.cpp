@@ -22,6 +22,12 @@ void NeverEroded::shift(long cells) {
   shift_cells(lowest_, cells, floor_.front());
 }
 
+void NeverEroded::serialize(Archive& a) {
+  a("initial", initial_);
+  a("lowest", lowest_);
+  a("floor", floor_);
+}
+
 double NeverEroded::fraction() const {
   double kept = 0.0, total = 0.0;
   for (std::size_t i = 0; i < initial_.size(); ++i) {
