@@ -30,6 +30,12 @@ const std::string profile = "[grid]\nnx = 128\nlength = 1.0\n[initial]\nshape = 
                             "height = 0.02\nlength = 0.2\ncentre = 0.3\n";
 const std::string sliced = "[grid]\nnx = 64\nlength = 1.0\n[slices]\nny = 8\nwidth = 0.2\n"
                            "[initial]\nshape = \"cone\"\nheight = 0.02\nradius = 0.1\n";
+// An open bed that recirculates its sand, in a frame that follows the dune (State's inflow, the
+// sand in transit and the frame's offset must travel).
+const std::string following =
+    "[grid]\nnx = 64\nlength = 1.0\nboundary = \"open\"\nfollow_dune = true\n[slices]\nny = 8\n"
+    "width = 0.2\n[flow]\nrecirculate = true\n[initial]\nshape = \"cone\"\nheight = 0.02\n"
+    "radius = 0.1\ncentre = 0.7\n";
 
 fs::path scratch() {
   return test::scratch_dir("dunes_checkpoint_test");
@@ -120,7 +126,9 @@ INSTANTIATE_TEST_SUITE_P(
                     RestartCase{"profile_bs_phase1", &profile, "bogacki_shampine", 3.3},
                     RestartCase{"profile_bs_phase2", &profile, "bogacki_shampine", 9.6},
                     RestartCase{"sliced_rk3_phase1", &sliced, "ssp_rk3", 4.2},
-                    RestartCase{"sliced_bs_phase2", &sliced, "bogacki_shampine", 10.1}),
+                    RestartCase{"sliced_bs_phase2", &sliced, "bogacki_shampine", 10.1},
+                    RestartCase{"following_rk3_phase2", &following, "ssp_rk3", 9.1},
+                    RestartCase{"following_bs_phase1", &following, "bogacki_shampine", 4.2}),
     [](const testing::TestParamInfo<RestartCase>& i) { return std::string(i.param.name); });
 
 TEST(Checkpoint, ARestartOfAnotherSceneIsRefusedButOutputKeysMayChange) {
