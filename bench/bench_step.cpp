@@ -2,6 +2,8 @@
 // transforms it needs. One SSP-RK3 step evaluates the fluxes three times, so it needs three
 // r2c + c2r pairs: 1D, batched over the slices, or 2D with a second c2r for tau_y (full).
 //   build/release/bench/bench_step --benchmark_repetitions=5 --benchmark_report_aggregates_only
+// The step benchmarks also count the heap allocations made inside the timed steps
+// (allocation_counter.cpp): `allocs_per_step` must be 0.
 #include <benchmark/benchmark.h>
 #include <fftw3.h>
 
@@ -11,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "dunes/initial.hpp"
 #include "dunes/integrators/explicit.hpp"
 #include "dunes/model.hpp"
@@ -19,7 +22,18 @@ using namespace dunes;
 
 namespace {
 
-// Flume case c on a 6 m ring of n cells, advanced until the heap has a slip face and a bubble.
+// Runs `step` once per benchmark iteration and reports the heap allocations per step.
+template <class Step> void time_steps(benchmark::State& st, Step&& step) {
+  const long before = bench::heap_allocations();
+  for (auto _ : st)
+    step();
+  const long allocations = bench::heap_allocations() - before;
+  st.counters["allocs_per_step"] =
+      static_cast<double>(allocations) /
+      static_cast<double>(std::max<benchmark::IterationCount>(1, st.iterations()));
+}
+
+// Flume case c on a 6 m ring of n cells.
 struct FlumeStep {
   ModelParams params;
   InitialBed bed;
@@ -33,20 +47,45 @@ struct FlumeStep {
   }
 };
 
+// The flume heap advanced 1 s, until it has a slip face and a bubble (so the bubble and the
+// avalanches work too). Beyond 4096 cells the steps get short, so the bed is developed on 4096
+// cells and interpolated linearly (along the ring) onto n.
+std::vector<double> developed_flume_bed(std::size_t n) {
+  const std::size_t coarse = std::min<std::size_t>(n, 4096);
+  FlumeStep setup(coarse);
+  SlicedModel model(setup.params, setup.bed.floor);
+  ExplicitStepper stepper(model);
+  State s;
+  s.h = setup.bed.h;
+  StepControl control;
+  while (s.time < 1.0)
+    stepper.step(model, s, control, 1e9);
+  if (coarse == n)
+    return s.h;
+  std::vector<double> h(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x =
+        (static_cast<double>(i) + 0.5) * static_cast<double>(coarse) / static_cast<double>(n) -
+        0.5; // in coarse cells, from the first coarse centre
+    const double left = std::floor(x), w = x - left;
+    const auto a = static_cast<std::size_t>(left + static_cast<double>(coarse)) % coarse;
+    h[i] = (1.0 - w) * s.h[a] + w * s.h[(a + 1) % coarse];
+  }
+  return h;
+}
+
 void BM_ProfileStep(benchmark::State& st) {
   const auto n = static_cast<std::size_t>(st.range(0));
   FlumeStep setup(n);
   SlicedModel model(setup.params, setup.bed.floor);
   ExplicitStepper stepper(model);
   State s;
-  s.h = setup.bed.h;
+  s.h = developed_flume_bed(n);
   StepControl control;
-  while (s.time < 1.0) // a developed slip face, so the bubble and avalanches work too
-    stepper.step(model, s, control, 1e9);
-  for (auto _ : st) {
+  time_steps(st, [&] {
     stepper.step(model, s, control, 1e9);
     benchmark::DoNotOptimize(s.h.data());
-  }
+  });
   st.counters["cells"] = static_cast<double>(n);
   st.counters["ns_per_cell"] =
       benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
@@ -76,10 +115,10 @@ void BM_SlicedStep(benchmark::State& st) {
   StepControl control;
   for (int k = 0; k < 20; ++k)
     stepper.step(model, s, control, 1e9);
-  for (auto _ : st) {
+  time_steps(st, [&] {
     stepper.step(model, s, control, 1e9);
     benchmark::DoNotOptimize(s.h.data());
-  }
+  });
   const double cells = static_cast<double>(nx * ny);
   st.counters["cells"] = cells;
   st.counters["ns_per_cell"] = benchmark::Counter(
@@ -118,12 +157,18 @@ void BM_FftPairs(benchmark::State& st) {
 
 } // namespace
 
-BENCHMARK(BM_ProfileStep)->Arg(1024)->Arg(4096)->Arg(16384)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ProfileStep)
+    ->Arg(1024)
+    ->Arg(4096)
+    ->Arg(16384)
+    ->Arg(65536)
+    ->Unit(benchmark::kMicrosecond);
 // {n, rows, 2D}: the profile's transforms, one row of n cells.
 BENCHMARK(BM_FftPairs)
     ->Args({1024, 1, 0})
     ->Args({4096, 1, 0})
     ->Args({16384, 1, 0})
+    ->Args({65536, 1, 0})
     ->Unit(benchmark::kMicrosecond);
 
 // {nx, ny, full}: sliced and full at 256 x 256 and 1024 x 256, full also at 512 x 512; each
