@@ -92,6 +92,10 @@ target_link_libraries(dunes_core
   PRIVATE PkgConfig::FFTW3 netCDF::netcdf tomlplusplus::tomlplusplus SUNDIALS::arkode_shared
           SUNDIALS::nvecserial_shared)
 target_compile_options(dunes_core PRIVATE ${DUNES_WARNINGS})
+# Nothing reads errno after a math function or the floating-point exception flags, so the library
+# is compiled without keeping them: no result changes, and the kernels' loops with selects and
+# square roots vectorise.
+target_compile_options(dunes_core PRIVATE -fno-math-errno -fno-trapping-math)
 
 add_executable(dunes src/cli/main.cpp src/cli/sweep_command.cpp)
 target_link_libraries(dunes PRIVATE dunes_core CLI11::CLI11)

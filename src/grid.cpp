@@ -11,13 +11,27 @@ Grid1D::Grid1D(std::size_t n, double length_m, Boundary b)
     throw std::invalid_argument("Grid1D needs at least 4 cells and a positive length");
 }
 
+namespace {
+double central_difference(double ahead, double behind, double dx) {
+  return (ahead - behind) / (2.0 * dx);
+}
+} // namespace
+
 double bed_slope(std::span<const double> h, std::size_t i, double dx, bool periodic) {
   const std::size_t n = h.size();
   if (i > 0 && i + 1 < n)
-    return (h[i + 1] - h[i - 1]) / (2.0 * dx);
+    return central_difference(h[i + 1], h[i - 1], dx);
   if (periodic)
-    return (h[(i + 1) % n] - h[(i + n - 1) % n]) / (2.0 * dx);
+    return central_difference(h[(i + 1) % n], h[(i + n - 1) % n], dx);
   return i == 0 ? (h[1] - h[0]) / dx : (h[n - 1] - h[n - 2]) / dx;
+}
+
+void bed_slopes(std::span<const double> h, double dx, bool periodic, std::span<double> slope) {
+  const std::size_t n = h.size();
+  for (std::size_t i = 1; i + 1 < n; ++i)
+    slope[i] = central_difference(h[i + 1], h[i - 1], dx);
+  slope[0] = bed_slope(h, 0, dx, periodic);
+  slope[n - 1] = bed_slope(h, n - 1, dx, periodic);
 }
 
 void mirror_cells(std::span<double> cells) {

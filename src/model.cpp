@@ -40,7 +40,7 @@ SlicedModel::SlicedModel(const ModelParams& params, std::vector<double> floor)
     : params_(params), grid_(params.grid.nx, params.grid.length, params.grid.boundary),
       ny_(std::max<std::size_t>(1, params.slices.ny)),
       dy_(ny_ > 1 ? params.slices.width / static_cast<double>(ny_) : 1.0), floor_(std::move(floor)),
-      floor_mirrored_(floor_), scales_(derive_scales(params)), q_sat_law_(params),
+      scales_(derive_scales(params)), q_sat_law_(params),
       shear_(grid_.nx, grid_.dx, grid_.periodic(), params.shear.A, params.shear.B, ny_),
       bubble_{tan_deg(params.shear.separation_angle_deg), params.shear.reattachment_slope},
       saturation_{grid_.dx / scales_.saturation_length, params.transport.scheme,
@@ -52,12 +52,16 @@ SlicedModel::SlicedModel(const ModelParams& params, std::vector<double> floor)
   const std::size_t n = cells();
   if (floor_.size() != n)
     throw std::invalid_argument("SlicedModel: the floor has the wrong number of cells");
-  mirror_slices(floor_mirrored_);
   fields_.tau.assign(n, 0.0);
   fields_.surface.assign(n, 0.0);
   fields_.q.assign(ny_ * (grid_.nx + 1), 0.0);
-  for (auto* v : {&h_flow_, &surface_, &tau_hat_, &tau_, &q_sat_, &cover_, &flux_cell_, &budget_})
+  for (auto* v : {&tau_hat_, &q_sat_, &cover_})
     v->assign(n, 0.0);
+  if (transverse()) {
+    flux_cell_.assign(n, 0.0);
+    budget_.assign(n, 0.0);
+  }
+  relax_work_.assign(relax_flux_work_size(grid_.nx), 0.0);
   in_bubble_.assign(n, 0);
   if (full()) {
     shear2d_ = std::make_unique<ShearKernel2D>(grid_.nx, ny_, grid_.dx, dy_, grid_.periodic(),
@@ -66,8 +70,6 @@ SlicedModel::SlicedModel(const ModelParams& params, std::vector<double> floor)
     deflection_.assign(n, 0.0);
     q_sat_y_.assign(n, 0.0);
     q_y_faces_.assign(ny_ * (grid_.nx + 1), 0.0);
-    // The signed y component relaxes without the floor's erosion ramp (it never erodes).
-    unlimited_cover_.assign(grid_.nx, std::numeric_limits<double>::infinity());
   }
   set_flow({params.flow.u_star, params.flow.direction});
 }
@@ -80,6 +82,12 @@ void SlicedModel::set_flow(const Flow& flow) {
   flow_ = flow;
   if (flow.direction != 0)
     last_direction_ = flow.direction;
+  if (flow.direction < 0 && floor_mirrored_.empty()) {
+    // The flow's frame of a reversed flow, made when a flow first reverses (never in a step).
+    floor_mirrored_.resize(cells());
+    mirror_slices_into(floor_, floor_mirrored_);
+    h_flow_.resize(cells());
+  }
   ModelParams now = params_;
   now.flow.u_star = flow.u_star;
   scales_ = derive_scales(params_, flow.u_star);
@@ -102,6 +110,12 @@ void SlicedModel::mirror_slices(std::span<double> c) const {
     mirror_cells(c.subspan(j * grid_.nx, grid_.nx));
 }
 
+void SlicedModel::mirror_slices_into(std::span<const double> from, std::span<double> to) const {
+  const std::size_t nx = grid_.nx;
+  for (std::size_t j = 0; j < ny_; ++j)
+    std::reverse_copy(from.begin() + j * nx, from.begin() + (j + 1) * nx, to.begin() + j * nx);
+}
+
 void SlicedModel::mirror_slice_faces(std::span<double> f) const {
   for (std::size_t j = 0; j < ny_; ++j)
     mirror_face_fluxes(f.subspan(j * (grid_.nx + 1), grid_.nx + 1));
@@ -122,16 +136,11 @@ void SlicedModel::face_fluxes(std::span<const double> h, double dt, std::span<do
   }
   if (flow_.direction > 0) {
     fluxes_along_flow(h, floor_, dt, qx);
-    std::copy(tau_.begin(), tau_.end(), fields_.tau.begin());
-    std::copy(surface_.begin(), surface_.end(), fields_.surface.begin());
   } else {
-    std::copy(h.begin(), h.end(), h_flow_.begin());
-    mirror_slices(h_flow_);
+    mirror_slices_into(h, h_flow_);
     fluxes_along_flow(h_flow_, floor_mirrored_, dt, qx);
     mirror_slice_faces(qx);
-    std::copy(tau_.begin(), tau_.end(), fields_.tau.begin());
-    std::copy(surface_.begin(), surface_.end(), fields_.surface.begin());
-    mirror_slices(fields_.tau);
+    mirror_slices(fields_.tau); // into the lab frame
     mirror_slices(fields_.surface);
     if (full())
       mirror_slices(deflection_); // into the lab frame (y is not mirrored)
@@ -165,67 +174,77 @@ void SlicedModel::fluxes_along_flow(std::span<const double> h, std::span<const d
   const std::size_t nx = grid_.nx;
   const double dx = grid_.dx;
   const bool periodic = grid_.periodic();
+  // The stress and the surface go straight into fields_ (in the flow's frame until face_fluxes
+  // mirrors them back).
+  auto& surface = fields_.surface;
+  auto& tau = fields_.tau;
 
   // §3: the surface the flow sees, slice by slice, then §2.1: its stress, all slices at once.
   fields_.bubbles = 0;
   if (params_.shear.bubble) {
     for (std::size_t j = 0; j < ny_; ++j)
       fields_.bubbles += separation_envelope(h.subspan(j * nx, nx), dx, periodic, bubble_,
-                                             std::span(surface_).subspan(j * nx, nx),
+                                             std::span(surface).subspan(j * nx, nx),
                                              std::span(in_bubble_).subspan(j * nx, nx));
   } else {
-    std::copy(h.begin(), h.end(), surface_.begin());
+    std::copy(h.begin(), h.end(), surface.begin());
     std::fill(in_bubble_.begin(), in_bubble_.end(), 0);
   }
   if (full()) {
     // §2.4: both components; the stress magnitude drives transport along the stress vector.
-    shear2d_->perturbation(surface_, tau_hat_, tau_hat_y_);
+    shear2d_->perturbation(surface, tau_hat_, tau_hat_y_);
     for (std::size_t c = 0; c < cells(); ++c) {
       const double tx = scales_.tau0 * (1.0 + tau_hat_[c]), ty = scales_.tau0 * tau_hat_y_[c];
       const bool moving = !in_bubble_[c] && tx > 0.0;
-      tau_[c] = moving ? std::hypot(tx, ty) : 0.0;
+      tau[c] = moving ? std::hypot(tx, ty) : 0.0;
       // sin of the stress's angle to x: bounded where tau_x is small (the lee), where tan is not
-      deflection_[c] = moving ? ty / tau_[c] : 0.0;
+      deflection_[c] = moving ? ty / tau[c] : 0.0;
     }
   } else {
-    shear_.perturbation(surface_, tau_hat_);
-    total_shear_stress(scales_.tau0, tau_hat_, in_bubble_, tau_);
+    shear_.perturbation(surface, tau_hat_);
+    total_shear_stress(scales_.tau0, tau_hat_, in_bubble_, tau);
   }
 
-  // §4.2-4.3: saturated flux with the slope of the bed along the flow; §4.1, §4.4: relaxation
-  // towards saturation along the flow, slice by slice.
-  const double influx = params_.flow.influx_fraction * q_sat_law_(scales_.tau0, 0.0);
+  // §4.2-4.3: saturated flux with the slope of the bed along the flow (the slopes are put in
+  // q_sat_ first); with the full kernel a flux along the stress vector, both components.
   for (std::size_t j = 0; j < ny_; ++j) {
-    const auto row = h.subspan(j * nx, nx);
-    for (std::size_t i = 0; i < nx; ++i) {
-      const std::size_t c = j * nx + i;
-      q_sat_[c] = q_sat_law_(tau_[c], bed_slope(row, i, dx, periodic));
-      if (full()) { // a flux along the stress vector: both components relax over L_sat
-        q_sat_y_[c] = q_sat_[c] * deflection_[c];
-        q_sat_[c] *= std::sqrt(1.0 - deflection_[c] * deflection_[c]);
-      }
-      cover_[c] = h[c] - floor[c];
+    const auto row = std::span(q_sat_).subspan(j * nx, nx);
+    bed_slopes(h.subspan(j * nx, nx), dx, periodic, row);
+    q_sat_law_(std::span(tau).subspan(j * nx, nx), row, row);
+  }
+  if (full())
+    for (std::size_t c = 0; c < cells(); ++c) {
+      q_sat_y_[c] = q_sat_[c] * deflection_[c];
+      q_sat_[c] *= std::sqrt(1.0 - deflection_[c] * deflection_[c]);
     }
-    relax_flux(std::span(q_sat_).subspan(j * nx, nx), std::span(cover_).subspan(j * nx, nx),
-               saturation_, periodic, influx, qx.subspan(j * (nx + 1), nx + 1));
-    if (full()) { // the y component, relaxed along the flow; its value at cells feeds the y-faces
-      const auto faces = std::span(q_y_faces_).subspan(j * (nx + 1), nx + 1);
-      relax_flux(std::span(q_sat_y_).subspan(j * nx, nx), unlimited_cover_, saturation_, periodic,
-                 0.0, faces);
+  for (std::size_t c = 0; c < cells(); ++c)
+    cover_[c] = h[c] - floor[c];
+  // §4.1, §4.4: relaxation towards saturation along the flow, every slice.
+  const double influx = params_.flow.influx_fraction * q_sat_law_(scales_.tau0, 0.0);
+  relax_flux_rows(q_sat_, cover_, nx, saturation_, periodic, influx, qx, relax_work_);
+  if (full()) {
+    // The y component, relaxed along the flow without the floor's erosion ramp (it never
+    // erodes); its value at cells feeds the y-faces.
+    relax_flux_rows(q_sat_y_, {}, nx, saturation_, periodic, 0.0, q_y_faces_, relax_work_);
+    for (std::size_t j = 0; j < ny_; ++j)
       for (std::size_t i = 0; i < nx; ++i)
-        deflection_[j * nx + i] = 0.5 * (faces[i] + faces[i + 1]);
-    }
+        deflection_[j * nx + i] =
+            0.5 * (q_y_faces_[j * (nx + 1) + i] + q_y_faces_[j * (nx + 1) + i + 1]);
   }
   if (dt > 0.0)
-    limit_along_flow(h, dt, qx);
+    limit_to_cover(dt, qx);
 }
 
 void SlicedModel::limit_along_flow(std::span<const double> h, double dt, std::span<double> qx) {
   // h and qx in the flow's frame; the floor too.
-  const std::size_t nx = grid_.nx;
   const auto& floor = flow_.direction > 0 ? floor_ : floor_mirrored_;
   for (std::size_t c = 0; c < cells(); ++c)
     cover_[c] = h[c] - floor[c];
+  limit_to_cover(dt, qx);
+}
+
+void SlicedModel::limit_to_cover(double dt, std::span<double> qx) {
+  const std::size_t nx = grid_.nx;
   for (std::size_t j = 0; j < ny_; ++j)
     limit_to_sand_cover(qx.subspan(j * (nx + 1), nx + 1), std::span(cover_).subspan(j * nx, nx),
                         grid_.dx, dt, grid_.periodic());
@@ -254,27 +273,36 @@ void SlicedModel::limit_transverse(std::span<const double> h, std::span<const do
   // cover plus the streamwise net inflow of the step. Outgoing transverse fluxes of a cell are
   // scaled down together when they would take more; each face has one donor, so this keeps the
   // update conservative, and ignoring transverse inflow keeps it safe.
+  // Plain selects instead of std::max and branches, so that the loops vectorise.
+  auto positive_part = [](double v) { return v > 0.0 ? v : 0.0; };
   const std::size_t nx = grid_.nx;
-  for (std::size_t j = 0; j < ny_; ++j)
+  const double dx = grid_.dx, dy = dy_;
+  for (std::size_t j = 0; j < ny_; ++j) {
+    const double* cover = h.data() + j * nx;
+    const double* floor = floor_.data() + j * nx;
+    const double* faces_x = qx.data() + j * (nx + 1);
+    const double* faces_y = qy.data() + j * nx; // faces j, then j + 1 at nx further
+    double* share = budget_.data() + j * nx;
     for (std::size_t i = 0; i < nx; ++i) {
-      const std::size_t c = j * nx + i, f = j * (nx + 1) + i;
-      const double budget = std::max(0.0, h[c] - floor_[c] + dt * (qx[f] - qx[f + 1]) / grid_.dx);
-      const double out = std::max(0.0, -qy[c]) + std::max(0.0, qy[c + nx]); // faces j, j+1
-      budget_[c] = out * dt / dy_ > budget ? (1.0 - 1e-12) * budget * dy_ / (out * dt) : 1.0;
+      const double budget =
+          positive_part(cover[i] - floor[i] + dt * (faces_x[i] - faces_x[i + 1]) / dx);
+      const double out = positive_part(-faces_y[i]) + positive_part(faces_y[i + nx]);
+      // Worked out for every cell (one that gives nothing divides by 0 and keeps 1).
+      const double scaled = (1.0 - 1e-12) * budget * dy / (out * dt);
+      share[i] = out * dt / dy > budget ? scaled : 1.0;
     }
-  for (std::size_t j = 0; j <= ny_; ++j)
-    for (std::size_t i = 0; i < nx; ++i) {
-      double& v = qy[j * nx + i];
-      if (v == 0.0)
-        continue;
-      // Donor: the slice below for a flux towards +y, the slice above otherwise (periodic wrap).
-      long donor = v > 0.0 ? long(j) - 1 : long(j);
-      if (donor < 0)
-        donor = long(ny_) - 1;
-      if (donor >= long(ny_))
-        donor = 0;
-      v *= budget_[static_cast<std::size_t>(donor) * nx + i];
+  }
+  for (std::size_t j = 0; j <= ny_; ++j) {
+    // Donor: the slice below for a flux towards +y, the slice above otherwise (periodic wrap).
+    const std::size_t below = (j == 0 ? ny_ : j) - 1, above = j == ny_ ? 0 : j;
+    const double* from_below = budget_.data() + below * nx;
+    const double* from_above = budget_.data() + above * nx;
+    double* face = qy.data() + j * nx;
+    for (std::size_t i = 0; i < nx; ++i) { // a zero flux stays zero (the shares are finite)
+      const double below_share = from_below[i], above_share = from_above[i];
+      face[i] *= face[i] > 0.0 ? below_share : above_share;
     }
+  }
   // On a periodic y axis faces 0 and ny are one face with one donor, so both copies were
   // scaled alike and still agree.
 }
@@ -287,8 +315,7 @@ void SlicedModel::limit_fluxes(std::span<const double> h, double dt, std::span<d
   if (flow_.direction > 0) {
     limit_along_flow(h, dt, qx);
   } else {
-    std::copy(h.begin(), h.end(), h_flow_.begin());
-    mirror_slices(h_flow_);
+    mirror_slices_into(h, h_flow_);
     mirror_slice_faces(qx);
     limit_along_flow(h_flow_, dt, qx);
     mirror_slice_faces(qx);
@@ -334,9 +361,7 @@ AvalancheReport SlicedModel::relax(std::span<double> h) {
 double SlicedModel::stable_step(double fraction) const {
   if (flow_.direction == 0 || flow_.u_star <= 0.0)
     return std::numeric_limits<double>::infinity();
-  double steepest_response = 0.0;
-  for (double t : fields_.tau)
-    steepest_response = std::max(steepest_response, q_sat_law_.derivative(t));
+  const double steepest_response = q_sat_law_.largest_derivative(fields_.tau);
   // Streamwise modes fill a half-disc of this radius; transverse ones add at most 4 D / dy^2
   // along the negative real axis, so the sum stays in the half-disc of the summed radius.
   double radius = scales_.tau0 * steepest_response * radius_per_Qtau_;

@@ -25,6 +25,8 @@ struct Grid1D {
 
 // dh/dx at cell i: central differences, one-sided at the ends of an open domain.
 double bed_slope(std::span<const double> h, std::size_t i, double dx, bool periodic);
+// bed_slope of every cell, into `slope` (h.size() >= 4 values, as a grid has).
+void bed_slopes(std::span<const double> h, double dx, bool periodic, std::span<double> slope);
 
 // The mirror x -> L - x that turns a flow in -x into a flow in +x (physics.md §2.1, §10.6):
 // cell i maps to cell nx-1-i.

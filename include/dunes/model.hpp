@@ -95,18 +95,22 @@ private:
   void fluxes_along_flow(std::span<const double> h, std::span<const double> floor, double dt,
                          std::span<double> qx);
   void limit_along_flow(std::span<const double> h, double dt, std::span<double> qx);
+  // The floor limit of qx (flow's frame) for the sand cover in cover_.
+  void limit_to_cover(double dt, std::span<double> qx);
   void add_deflected_flux(std::span<double> qy) const;
   void limit_transverse(std::span<const double> h, std::span<const double> qx, double dt,
                         std::span<double> qy);
   // Mirrors every slice of a cell field, or of the x-faces, in place.
   void mirror_slices(std::span<double> cells) const;
   void mirror_slice_faces(std::span<double> faces) const;
+  // `from` with every slice mirrored, into `to`.
+  void mirror_slices_into(std::span<const double> from, std::span<double> to) const;
 
   ModelParams params_;
   Grid1D grid_;
   std::size_t ny_;
   double dy_;
-  std::vector<double> floor_, floor_mirrored_;
+  std::vector<double> floor_, floor_mirrored_; // the mirrored floor once a flow reverses
   Flow flow_;
   int last_direction_ = 1; // of the last moving flow: the frame of a stopped phase's avalanches
   Scales scales_;
@@ -121,11 +125,12 @@ private:
   double largest_diffusivity_ = 0.0; // of the last transverse evaluation (m^2/s)
 
   FluxFields fields_;
-  // Work buffers, allocated once.
-  std::vector<double> h_flow_, surface_, tau_hat_, tau_, q_sat_, cover_, flux_cell_, budget_;
+  // Work buffers, allocated once (h_flow_ once a flow reverses; flux_cell_ and budget_ with
+  // transverse transport), so that a step allocates nothing.
+  std::vector<double> h_flow_, tau_hat_, q_sat_, cover_, flux_cell_, budget_, relax_work_;
   // Full 3D: tau_hat_y; sin of the stress angle, then the relaxed y flux at cells; q_s,y; the y
-  // flux on x-faces; and a cover that never limits.
-  std::vector<double> tau_hat_y_, deflection_, q_sat_y_, q_y_faces_, unlimited_cover_;
+  // flux on x-faces.
+  std::vector<double> tau_hat_y_, deflection_, q_sat_y_, q_y_faces_;
   std::vector<unsigned char> in_bubble_;
 };
 

@@ -21,12 +21,13 @@ namespace {
 struct Ring {
   std::size_t n;
   bool periodic;
-  // Index `offset` cells downstream of i, or n when it leaves an open domain.
+  // Index `offset` (at most n) cells downstream of i, or n when it leaves an open domain; no
+  // division, since the lee of every cell is looked at on every evaluation.
   std::size_t ahead(std::size_t i, std::size_t offset) const {
     const std::size_t j = i + offset;
-    if (periodic)
-      return j % n;
-    return j < n ? j : n;
+    if (j < n)
+      return j;
+    return periodic ? j - n : n;
   }
   std::size_t behind(std::size_t i) const { return i > 0 ? i - 1 : (periodic ? n - 1 : n); }
 };

@@ -1,7 +1,9 @@
 #include "dunes/physics/saturation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
 namespace dunes {
 
@@ -12,47 +14,141 @@ double relaxation_weight(const SaturationSettings& s) {
 
 namespace {
 
-// One upwind sweep from q[0]; returns d q[n] / d q[0] (the sweep is affine in q[0] as long as
-// no cell switches between its erosion and deposition branches).
-double sweep(std::span<const double> q_sat, std::span<const double> cover, double beta, double ramp,
-             std::span<double> q) {
-  double slope = 1.0;
-  const std::size_t n = q_sat.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double q_in = q[i];
-    double w = beta;
-    if (q_sat[i] > q_in && cover[i] < ramp) // erosion on a thin cover fades out (§4.4)
-      w *= std::max(0.0, cover[i]) / ramp;
-    q[i + 1] = q_in + w * (q_sat[i] - q_in);
-    slope *= 1.0 - w;
+// The rows of one interleaved sweep: their saturated fluxes, the weight each cell applies when it
+// erodes (beta faded on a thin cover, §4.4; null: never faded) and their faces.
+template <std::size_t K> struct SweepRows {
+  std::array<const double*, K> q_sat, eroding_weight;
+  std::array<double*, K> q;
+};
+
+// One upwind sweep of K rows from their q[0]: q[i+1] = q[i] + w (q_s - q[i]) with w = beta, or
+// the faded weight where the cell erodes. Returns d q[n] / d q[0] of each row (the sweep is
+// affine in q[0] as long as no cell switches between erosion and deposition). The K recurrences
+// are independent, so interleaving them hides each one's latency.
+template <std::size_t K>
+std::array<double, K> sweep(const SweepRows<K>& rows, std::size_t n, double beta, bool fades) {
+  std::array<double, K> q_in, gain;
+  for (std::size_t k = 0; k < K; ++k) {
+    q_in[k] = rows.q[k][0];
+    gain[k] = 1.0;
   }
-  return slope;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < K; ++k) {
+      const double target = rows.q_sat[k][i];
+      const double w = fades && target > q_in[k] ? rows.eroding_weight[k][i] : beta;
+      q_in[k] += w * (target - q_in[k]);
+      rows.q[k][i + 1] = q_in[k];
+      gain[k] *= 1.0 - w;
+    }
+  return gain;
+}
+
+// Rows relaxed together: enough independent recurrences to fill the pipelines.
+constexpr std::size_t interleaved_rows = 4;
+
+// Sweeps the rows listed in `active` (at most interleaved_rows of them).
+std::array<double, interleaved_rows> sweep_listed(std::span<const std::size_t> active,
+                                                  std::span<const double* const> q_sat,
+                                                  std::span<const double* const> eroding_weight,
+                                                  std::span<double* const> q, std::size_t n,
+                                                  double beta, bool fades) {
+  std::array<double, interleaved_rows> gain{};
+  auto run = [&]<std::size_t K>(std::integral_constant<std::size_t, K>) {
+    SweepRows<K> rows;
+    for (std::size_t k = 0; k < K; ++k) {
+      rows.q_sat[k] = q_sat[active[k]];
+      rows.eroding_weight[k] = eroding_weight[active[k]];
+      rows.q[k] = q[active[k]];
+    }
+    const auto g = sweep(rows, n, beta, fades);
+    std::copy(g.begin(), g.end(), gain.begin());
+  };
+  switch (active.size()) {
+  case 1:
+    run(std::integral_constant<std::size_t, 1>{});
+    break;
+  case 2:
+    run(std::integral_constant<std::size_t, 2>{});
+    break;
+  case 3:
+    run(std::integral_constant<std::size_t, 3>{});
+    break;
+  default:
+    run(std::integral_constant<std::size_t, 4>{});
+    break;
+  }
+  return gain;
 }
 
 } // namespace
 
-void relax_flux(std::span<const double> q_sat, std::span<const double> cover,
-                const SaturationSettings& s, bool periodic, double influx, std::span<double> q) {
-  const std::size_t n = q_sat.size();
+std::size_t relax_flux_work_size(std::size_t nx) {
+  return interleaved_rows * nx;
+}
+
+void relax_flux_rows(std::span<const double> q_sat, std::span<const double> cover, std::size_t nx,
+                     const SaturationSettings& s, bool periodic, double influx, std::span<double> q,
+                     std::span<double> work) {
+  const std::size_t n_rows = q_sat.size() / nx;
   const double beta = relaxation_weight(s);
   const double ramp = std::max(s.erosion_ramp, 1e-300);
-  if (!periodic) {
-    q[0] = influx;
-    sweep(q_sat, cover, beta, ramp, q);
-    return;
+  const bool fades = !cover.empty();
+  for (std::size_t first = 0; first < n_rows; first += interleaved_rows) {
+    const std::size_t count = std::min(interleaved_rows, n_rows - first);
+    std::array<const double*, interleaved_rows> row_q_sat{}, row_weight{};
+    std::array<double*, interleaved_rows> row_q{};
+    std::array<std::size_t, interleaved_rows> active{};
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t r = first + k;
+      row_q_sat[k] = q_sat.data() + r * nx;
+      row_q[k] = q.data() + r * (nx + 1);
+      active[k] = k;
+      if (fades) { // erosion on a thin cover fades out (§4.4)
+        double* w = work.data() + k * nx;
+        const double* c = cover.data() + r * nx;
+        for (std::size_t i = 0; i < nx; ++i)
+          w[i] = c[i] < ramp ? beta * (std::max(0.0, c[i]) / ramp) : beta;
+        row_weight[k] = w;
+      }
+    }
+    if (!periodic) {
+      for (std::size_t k = 0; k < count; ++k)
+        row_q[k][0] = influx;
+      sweep_listed(std::span(active).first(count), row_q_sat, row_weight, row_q, nx, beta, fades);
+      continue;
+    }
+    // Ring: q[0] = q[n] is solved for by Newton steps on the periodicity condition, from the flux
+    // leaving the last cell (close to its saturated value); one affine sweep closes it (§10.3).
+    std::array<double, interleaved_rows> scale{};
+    for (std::size_t k = 0; k < count; ++k) {
+      for (std::size_t i = 0; i < nx; ++i)
+        scale[k] = std::max(scale[k], std::abs(row_q_sat[k][i]));
+      row_q[k][0] = row_q_sat[k][nx - 1];
+    }
+    std::size_t n_active = count;
+    for (int pass = 0; pass < 6 && n_active > 0; ++pass) {
+      const auto gain = sweep_listed(std::span(active).first(n_active), row_q_sat, row_weight,
+                                     row_q, nx, beta, fades);
+      std::size_t still = 0;
+      for (std::size_t a = 0; a < n_active; ++a) {
+        double* row = row_q[active[a]];
+        const double mismatch = row[nx] - row[0];
+        if (std::abs(mismatch) <= 1e-15 * scale[active[a]] || gain[a] >= 1.0 - 1e-14)
+          continue; // converged: this row's faces are final
+        row[0] += mismatch / (1.0 - gain[a]);
+        active[still++] = active[a];
+      }
+      n_active = still;
+    }
+    for (std::size_t k = 0; k < count; ++k)
+      row_q[k][0] = row_q[k][nx]; // one face: the ring's sand budget closes to round-off
   }
-  double scale = 0.0;
-  for (double v : q_sat)
-    scale = std::max(scale, std::abs(v));
-  q[0] = q_sat[n - 1]; // the flux leaving the last cell is close to its saturated value
-  for (int pass = 0; pass < 6; ++pass) {
-    const double gain = sweep(q_sat, cover, beta, ramp, q);
-    const double mismatch = q[n] - q[0];
-    if (std::abs(mismatch) <= 1e-15 * scale || gain >= 1.0 - 1e-14)
-      break;
-    q[0] += mismatch / (1.0 - gain);
-  }
-  q[0] = q[n]; // one face: the ring's sand budget closes to round-off
+}
+
+void relax_flux(std::span<const double> q_sat, std::span<const double> cover,
+                const SaturationSettings& s, bool periodic, double influx, std::span<double> q) {
+  std::vector<double> work(relax_flux_work_size(q_sat.size()));
+  relax_flux_rows(q_sat, cover, q_sat.size(), s, periodic, influx, q, work);
 }
 
 } // namespace dunes

@@ -54,6 +54,49 @@ SaturatedFlux::SaturatedFlux(const ModelParams& p)
   }
 }
 
+void SaturatedFlux::operator()(std::span<const double> tau, std::span<const double> slope,
+                               std::span<double> q) const {
+  const std::size_t n = q.size();
+  // Locals, so that the stores to q cannot alias the coefficients.
+  const double tau_t = tau_t_, inv_mu = inv_mu_, prefactor = prefactor_;
+  // The threshold and the excess as in operator()(tau, slope); a cell below threshold gets 0
+  // (the select keeps sqrt off negative numbers; that value is discarded anyway).
+  auto excess = [&](std::size_t i) {
+    const double threshold = tau_t * (1.0 + slope[i] * inv_mu);
+    return tau[i] - (threshold > 0.0 ? threshold : 0.0);
+  };
+  if (exponent_ == 1.5) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = excess(i);
+      const double flux = prefactor * e * std::sqrt(e > 0.0 ? e : 0.0);
+      q[i] = e <= 0.0 ? 0.0 : flux;
+    }
+  } else if (exponent_ == 1.0) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = excess(i);
+      q[i] = e <= 0.0 ? 0.0 : prefactor * e;
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i)
+      q[i] = of_excess(excess(i));
+  }
+}
+
+double SaturatedFlux::largest_derivative(std::span<const double> tau) const {
+  double largest = 0.0;
+  if (exponent_ == 1.5 || exponent_ == 1.0) {
+    // These derivatives never decrease with tau, even rounded (sqrt and products by a positive
+    // constant keep the order), so the largest is the one at the largest stress.
+    double tau_max = 0.0;
+    for (double t : tau)
+      tau_max = std::max(tau_max, t);
+    return tau.empty() ? 0.0 : std::max(largest, derivative(tau_max));
+  }
+  for (double t : tau)
+    largest = std::max(largest, derivative(t));
+  return largest;
+}
+
 double SaturatedFlux::derivative(double tau) const {
   const double excess = tau - tau_t_;
   if (excess <= 0.0)

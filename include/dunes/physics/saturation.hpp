@@ -19,10 +19,19 @@ struct SaturationSettings {
 // beta = 1 - exp(-eps) (exact for piecewise-constant q_s) or eps / (1 + eps) (implicit upwind).
 double relaxation_weight(const SaturationSettings& s);
 
-// Face fluxes q[0..n] from q_s[0..n-1] and the sand cover h - h_ne of each cell.
-// Open domain: q[0] = influx is given. Ring: q[0] = q[n] is solved for (the sweep is affine in
-// q[0], so a Newton step on the periodicity condition closes it exactly, §10.3).
+// Face fluxes q[0..n] from q_s[0..n-1] and the sand cover h - h_ne of each cell (an empty
+// cover: erosion never fades). Open domain: q[0] = influx is given. Ring: q[0] = q[n] is solved
+// for (the sweep is affine in q[0], so a Newton step on the periodicity condition closes it
+// exactly, §10.3). Allocates its scratch; a model relaxes its rows with relax_flux_rows.
 void relax_flux(std::span<const double> q_sat, std::span<const double> cover,
                 const SaturationSettings& s, bool periodic, double influx, std::span<double> q);
+
+// relax_flux for every row of nx cells at once (row r: q_s and cover from r nx, faces from
+// r (nx+1)), bit for bit the same as row by row; several rows' sweeps run interleaved, so that
+// their serial recurrences overlap. `work` holds relax_flux_work_size(nx) values of scratch.
+void relax_flux_rows(std::span<const double> q_sat, std::span<const double> cover, std::size_t nx,
+                     const SaturationSettings& s, bool periodic, double influx, std::span<double> q,
+                     std::span<double> work);
+std::size_t relax_flux_work_size(std::size_t nx);
 
 } // namespace dunes

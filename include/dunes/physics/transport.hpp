@@ -2,6 +2,7 @@
 // Saturated sand flux laws, physics.md §4.2, with the slope-threshold correction of §4.3.
 // Fluxes are bulk-volume fluxes per unit width (m^2/s): grain volume over packing (§5.1).
 #include <cmath>
+#include <span>
 
 #include "dunes/params.hpp"
 
@@ -32,9 +33,16 @@ public:
     return of_excess(tau - (threshold > 0.0 ? threshold : 0.0));
   }
 
+  // q_s of every cell: q[i] = (*this)(tau[i], slope[i]), bit for bit, with the choice of law
+  // made once for the whole span so the loop vectorises. `q` may be `slope` itself.
+  void operator()(std::span<const double> tau, std::span<const double> slope,
+                  std::span<double> q) const;
+
   // d q_s / d tau at zero slope (m^2/s/Pa): sets the linear response Q_tau = tau0 q_s'(tau0)
   // (§6.1).
   double derivative(double tau) const;
+  // The largest derivative() over the stresses tau (Pa), 0 for none.
+  double largest_derivative(std::span<const double> tau) const;
 
   double threshold_stress() const { return tau_t_; }
 
