@@ -166,7 +166,7 @@ void SlicedModel::face_fluxes(std::span<const double> h, double dt, std::span<do
   if (full())
     add_deflected_flux(qy);
   if (dt > 0.0)
-    limit_transverse(h, qx, dt, qy);
+    limit_transverse_outflow(h, floor_, qx, grid_.dx, dt, nx, transverse_, qy, budget_);
 }
 
 void SlicedModel::fluxes_along_flow(std::span<const double> h, std::span<const double> floor,
@@ -267,46 +267,6 @@ void SlicedModel::add_deflected_flux(std::span<double> qy) const {
     }
 }
 
-void SlicedModel::limit_transverse(std::span<const double> h, std::span<const double> qx, double dt,
-                                   std::span<double> qy) {
-  // What each cell may still give across the slices once its streamwise budget is spent: its
-  // cover plus the streamwise net inflow of the step. Outgoing transverse fluxes of a cell are
-  // scaled down together when they would take more; each face has one donor, so this keeps the
-  // update conservative, and ignoring transverse inflow keeps it safe.
-  // Plain selects instead of std::max and branches, so that the loops vectorise.
-  auto positive_part = [](double v) { return v > 0.0 ? v : 0.0; };
-  const std::size_t nx = grid_.nx;
-  const double dx = grid_.dx, dy = dy_;
-  for (std::size_t j = 0; j < ny_; ++j) {
-    const double* cover = h.data() + j * nx;
-    const double* floor = floor_.data() + j * nx;
-    const double* faces_x = qx.data() + j * (nx + 1);
-    const double* faces_y = qy.data() + j * nx; // faces j, then j + 1 at nx further
-    double* share = budget_.data() + j * nx;
-    for (std::size_t i = 0; i < nx; ++i) {
-      const double budget =
-          positive_part(cover[i] - floor[i] + dt * (faces_x[i] - faces_x[i + 1]) / dx);
-      const double out = positive_part(-faces_y[i]) + positive_part(faces_y[i + nx]);
-      // Worked out for every cell (one that gives nothing divides by 0 and keeps 1).
-      const double scaled = (1.0 - 1e-12) * budget * dy / (out * dt);
-      share[i] = out * dt / dy > budget ? scaled : 1.0;
-    }
-  }
-  for (std::size_t j = 0; j <= ny_; ++j) {
-    // Donor: the slice below for a flux towards +y, the slice above otherwise (periodic wrap).
-    const std::size_t below = (j == 0 ? ny_ : j) - 1, above = j == ny_ ? 0 : j;
-    const double* from_below = budget_.data() + below * nx;
-    const double* from_above = budget_.data() + above * nx;
-    double* face = qy.data() + j * nx;
-    for (std::size_t i = 0; i < nx; ++i) { // a zero flux stays zero (the shares are finite)
-      const double below_share = from_below[i], above_share = from_above[i];
-      face[i] *= face[i] > 0.0 ? below_share : above_share;
-    }
-  }
-  // On a periodic y axis faces 0 and ny are one face with one donor, so both copies were
-  // scaled alike and still agree.
-}
-
 void SlicedModel::limit_fluxes(std::span<const double> h, double dt, std::span<double> q) {
   if (flow_.direction == 0 || dt <= 0.0)
     return;
@@ -322,7 +282,8 @@ void SlicedModel::limit_fluxes(std::span<const double> h, double dt, std::span<d
   }
   std::copy(qx.begin(), qx.end(), fields_.q.begin());
   if (transverse())
-    limit_transverse(h, qx, dt, q.subspan(nxf));
+    limit_transverse_outflow(h, floor_, qx, grid_.dx, dt, grid_.nx, transverse_, q.subspan(nxf),
+                             budget_);
 }
 
 void SlicedModel::tendency(std::span<const double> q, std::span<double> dhdt) const {

@@ -1,7 +1,11 @@
-// The shear kernel's batch of slices: each row gets exactly what a single-row kernel gives it.
+// The shear kernel's batch of slices: each row gets exactly what a single-row kernel gives it;
+// the product by the symbol.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <complex>
+#include <cstdint>
 #include <vector>
 
 #include "dunes/physics/shear.hpp"
@@ -37,4 +41,17 @@ TEST(ShearKernel, UniformLevelExertsNoPerturbation) {
   for (double v : t)
     EXPECT_NEAR(v, 0.0, 1e-15);
   EXPECT_EQ(ShearKernel(100, 0.01, false, 1, 0, 1, false).transform_size(), 256u);
+}
+
+TEST(Shear, FiniteProductIsTheComplexProductBitForBit) {
+  const std::complex<double> factors[] = {{1.5, -2.25}, {1e-300, 3e300},  {-0.0, 7.0},
+                                          {0.1, 0.2},   {-3.3e-5, 1.9e4}, {0.0, 0.0}};
+  for (auto z : factors)
+    for (auto w : factors) {
+      const std::complex<double> expected = z * w, product = finite_product(z, w);
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(product.real()),
+                std::bit_cast<std::uint64_t>(expected.real()));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(product.imag()),
+                std::bit_cast<std::uint64_t>(expected.imag()));
+    }
 }

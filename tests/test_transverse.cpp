@@ -2,7 +2,10 @@
 // V10, physics.md §6.4), walls, and the flux-proportional law.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <vector>
 
@@ -60,4 +63,80 @@ TEST(Transverse, FluxProportionalDiffusivityFollowsTheFlux) {
   const double dt = transverse_stable_step(1.5e-4, dy);
   EXPECT_LE(std::abs(ssprk3_amplification(-4.0 * 1.5e-4 / (dy * dy) * dt)), 1.0);
   EXPECT_GT(std::abs(ssprk3_amplification(-4.0 * 1.5e-4 / (dy * dy) * dt * 1.05)), 1.0);
+}
+
+namespace {
+// The limit as its formulas read, face by face: each cell's factor from divisions, then every
+// face scaled by its donor's.
+std::vector<double> limited_as_written(const std::vector<double>& h,
+                                       const std::vector<double>& floor,
+                                       const std::vector<double>& qx, double dx, double dt,
+                                       std::size_t n, std::size_t rows, double spacing,
+                                       std::vector<double> qy) {
+  std::vector<double> factor(n * rows);
+  for (std::size_t j = 0; j < rows; ++j)
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t c = j * n + i, f = j * (n + 1) + i;
+      const double budget = std::max(0.0, h[c] - floor[c] + dt * (qx[f] - qx[f + 1]) / dx);
+      const double out = std::max(0.0, -qy[c]) + std::max(0.0, qy[c + n]);
+      factor[c] = out * dt / spacing > budget ? (1.0 - 1e-12) * budget * spacing / (out * dt) : 1.0;
+    }
+  for (std::size_t j = 0; j <= rows; ++j)
+    for (std::size_t i = 0; i < n; ++i) {
+      double& v = qy[j * n + i];
+      if (v == 0.0)
+        continue;
+      long donor = v > 0.0 ? long(j) - 1 : long(j);
+      if (donor < 0)
+        donor = long(rows) - 1;
+      if (donor >= long(rows))
+        donor = 0;
+      v *= factor[static_cast<std::size_t>(donor) * n + i];
+    }
+  return qy;
+}
+} // namespace
+
+TEST(Transverse, OutflowLimitEqualsItsFormulasBitForBitAndKeepsCellsAboveTheFloor) {
+  const std::size_t n = 37, rows = 12;
+  const double dx = 2e-3, dt = 0.7;
+  for (bool periodic : {true, false}) {
+    const TransverseSettings s{TransverseLaw::linear, 0.0, 0.0, dy, periodic};
+    std::vector<double> h(n * rows), floor(n * rows), qx(rows * (n + 1)), qy((rows + 1) * n);
+    for (std::size_t k = 0; k < h.size(); ++k) {
+      const double phase = static_cast<double>(k);
+      floor[k] = k % 5 == 0 ? 0.0 : 1e-3 * std::sin(0.3 * phase);
+      // Bare cells, cells with a hair of sand and cells with plenty, in no order.
+      const int kind = static_cast<int>(k % 7);
+      h[k] = floor[k] + (kind == 0 ? 0.0 : kind < 3 ? 1e-9 * phase : 1e-4 * (1.0 + phase));
+    }
+    for (std::size_t k = 0; k < qx.size(); ++k)
+      qx[k] = 1e-6 * std::sin(1.7 * static_cast<double>(k));
+    for (std::size_t k = 0; k < qy.size(); ++k)
+      qy[k] = k % 11 == 0 ? 0.0 : 2e-6 * std::cos(0.9 * static_cast<double>(k));
+    if (!periodic)
+      for (std::size_t i = 0; i < n; ++i)
+        qy[i] = qy[rows * n + i] = 0.0;
+    else
+      for (std::size_t i = 0; i < n; ++i)
+        qy[rows * n + i] = qy[i];
+    const auto expected = limited_as_written(h, floor, qx, dx, dt, n, rows, dy, qy);
+    std::vector<double> limited = qy, share(n * rows);
+    limit_transverse_outflow(h, floor, qx, dx, dt, n, s, limited, share);
+    std::size_t scaled = 0;
+    for (std::size_t k = 0; k < qy.size(); ++k) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(limited[k]), std::bit_cast<std::uint64_t>(expected[k]))
+          << k;
+      scaled += limited[k] != qy[k];
+    }
+    EXPECT_GT(scaled, 20u); // the case exercises the limit
+    // No cell gives more than its cover and streamwise inflow.
+    for (std::size_t j = 0; j < rows; ++j)
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t c = j * n + i, f = j * (n + 1) + i;
+        const double budget = std::max(0.0, h[c] - floor[c] + dt * (qx[f] - qx[f + 1]) / dx);
+        const double out = std::max(0.0, -limited[c]) + std::max(0.0, limited[c + n]);
+        EXPECT_LE(out * dt / dy, budget * (1.0 + 1e-15) + 1e-300) << c;
+      }
+  }
 }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dunes/largest.hpp"
+
 namespace dunes {
 
 namespace {
@@ -17,9 +19,7 @@ void account_boundaries(const SlicedModel& model, const std::vector<double>& q, 
 
 double allowed_step(const SlicedModel& model, std::span<const double> dhdt,
                     const StepControl& control) {
-  double rate = 0.0;
-  for (double v : dhdt)
-    rate = std::max(rate, std::abs(v));
+  const double rate = largest_magnitude(dhdt);
   double dt = std::min(model.stable_step(control.cfl), control.max_dt);
   if (rate > 0.0)
     dt = std::min(dt, control.max_dh / rate);

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "dunes/largest.hpp"
 
 namespace dunes {
 
@@ -36,47 +40,74 @@ int colour_across_rows(std::size_t j, std::size_t ny) {
 
 } // namespace
 
-Avalanches::Avalanches(const BedLayout& l, const AvalancheSettings& s) : layout_(l), settings_(s) {
-  const std::size_t nx = l.nx, ny = l.ny;
-  const std::size_t x_pairs = l.periodic_x ? nx : nx - 1;
-  for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i < x_pairs; ++i)
-      pairs_.push_back({j * nx + i, j * nx + (i + 1) % nx, s.tan_dynamic * l.dx});
-  first_y_ = first_colour_1_ = pairs_.size();
+Avalanches::Avalanches(const BedLayout& l, const AvalancheSettings& s)
+    : layout_(l), settings_(s), limit_x_(s.tan_dynamic * l.dx), limit_y_(s.tan_dynamic * l.dy) {
+  const std::size_t nx = l.nx, ny = l.ny, cells = nx * ny;
+  if (4 * cells >= std::numeric_limits<Index>::max()) // touching_ holds 4 entries a cell
+    throw std::length_error("Avalanches: the bed has too many cells");
+  auto add_run = [&](std::size_t a0, std::size_t b0, std::size_t count, double limit) {
+    runs_.push_back({Index(pairs_.size()), Index(a0), Index(b0), Index(count), limit,
+                     limit / s.tan_dynamic, 0.0});
+    for (std::size_t i = 0; i < count; ++i)
+      pairs_.push_back({Index(a0 + i), Index(b0 + i)});
+  };
+  for (std::size_t j = 0; j < ny; ++j) {
+    add_run(j * nx, j * nx + 1, nx - 1, limit_x_);
+    if (l.periodic_x) // the pair across the ring's seam
+      add_run(j * nx + nx - 1, j * nx, 1, limit_x_);
+  }
+  first_y_ = first_colour_1_ = Index(pairs_.size());
   if (ny > 1) {
     const std::size_t y_rows = l.periodic_y ? ny : ny - 1;
     for (int colour : {0, 1}) {
       if (colour == 1)
-        first_colour_1_ = pairs_.size();
+        first_colour_1_ = Index(pairs_.size());
       for (std::size_t j = 0; j < y_rows; ++j)
         if (colour_across_rows(j, ny) == colour)
-          for (std::size_t i = 0; i < nx; ++i)
-            pairs_.push_back({j * nx + i, ((j + 1) % ny) * nx + i, s.tan_dynamic * l.dy});
+          add_run(j * nx, ((j + 1) % ny) * nx, nx, limit_y_);
     }
+    giving_.assign(cells, 0.0);
+    proposed_.reserve(pairs_.size() - first_y_);
   }
-  touching_.resize(nx * ny);
+  touching_start_.assign(cells + 1, 0);
+  for (const Pair& p : pairs_) {
+    ++touching_start_[p.a + 1];
+    ++touching_start_[p.b + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c)
+    touching_start_[c + 1] += touching_start_[c];
+  touching_.resize(touching_start_[cells]);
+  std::vector<Index> filled(touching_start_.begin(), touching_start_.end() - 1);
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    touching_[pairs_[k].a].push_back(k);
-    touching_[pairs_[k].b].push_back(k);
+    touching_[filled[pairs_[k].a]++] = Index(k);
+    touching_[filled[pairs_[k].b]++] = Index(k);
   }
   queued_.assign(pairs_.size(), 0);
-  giving_.assign(nx * ny, 0.0);
+  active_.reserve(pairs_.size());
+  next_.reserve(pairs_.size());
 }
 
-double Avalanches::steepest(std::span<const double> h) const {
-  double m = 0.0;
-  for (const Pair& p : pairs_)
-    m = std::max(m, std::abs(h[p.b] - h[p.a]) / (p.limit / settings_.tan_dynamic));
-  return m;
+double Avalanches::steepest(std::span<const double> h) {
+  // The largest drop of each run, then one division: dividing by a positive spacing keeps the
+  // order, so this is exactly the largest of the pairs' slopes.
+  double slope = 0.0;
+  for (Run& r : runs_) {
+    const double *a = h.data() + r.a0, *b = h.data() + r.b0;
+    r.largest_drop = largest_of(r.count, [a, b](std::size_t i) { return std::abs(b[i] - a[i]); });
+    slope = std::max(slope, r.largest_drop / r.spacing);
+  }
+  return slope;
 }
 
 void Avalanches::queue_neighbours(const Pair& p) {
-  for (std::size_t cell : {p.a, p.b})
-    for (std::size_t k : touching_[cell])
+  for (Index cell : {p.a, p.b})
+    for (Index t = touching_start_[cell]; t < touching_start_[cell + 1]; ++t) {
+      const Index k = touching_[t];
       if (!queued_[k]) {
         queued_[k] = 1;
         next_.push_back(k);
       }
+    }
 }
 
 // Gauss-Seidel along the rows: each exchange sees the ones before it.
@@ -85,9 +116,9 @@ double Avalanches::exchange_in_order(Range pairs, bool forward, std::span<double
   double moved = 0.0;
   for (std::size_t idx = 0; idx < pairs.size(); ++idx) {
     const Pair& p = pairs_[pairs[forward ? idx : pairs.size() - 1 - idx]];
-    const double m = exchange(h[p.a], h[p.b], floor[p.a], floor[p.b], p.limit);
+    const double m = exchange(h[p.a], h[p.b], floor[p.a], floor[p.b], limit_x_);
     moved += m;
-    if (m > 1e-9 * p.limit)
+    if (m > 1e-9 * limit_x_)
       queue_neighbours(p);
   }
   return moved;
@@ -98,10 +129,10 @@ double Avalanches::exchange_in_order(Range pairs, bool forward, std::span<double
 // no cell this is exchange() pair by pair.
 double Avalanches::exchange_at_once(Range pairs, std::span<double> h,
                                     std::span<const double> floor) {
-  proposed_.resize(pairs.size());
+  proposed_.resize(pairs.size()); // within the capacity reserved for every y pair
   for (std::size_t idx = 0; idx < pairs.size(); ++idx) {
     const Pair& p = pairs_[pairs[idx]];
-    const double drop = h[p.a] - h[p.b], excess = std::abs(drop) - p.limit;
+    const double drop = h[p.a] - h[p.b], excess = std::abs(drop) - limit_y_;
     proposed_[idx] = excess > 0.0 ? std::copysign(0.5 * excess, drop) : 0.0; // > 0: a gives
     giving_[drop > 0.0 ? p.a : p.b] += std::abs(proposed_[idx]);
   }
@@ -119,7 +150,7 @@ double Avalanches::exchange_at_once(Range pairs, std::span<double> h,
     h[p.a] -= proposed_[idx];
     h[p.b] += proposed_[idx];
     moved += std::abs(proposed_[idx]);
-    if (std::abs(proposed_[idx]) > 1e-9 * p.limit)
+    if (std::abs(proposed_[idx]) > 1e-9 * limit_y_)
       queue_neighbours(p);
   }
   return moved;
@@ -132,11 +163,16 @@ AvalancheReport Avalanches::relax(std::span<double> h, std::span<const double> f
     return report;
   // Only pairs next to an exchange of the previous sweep can still be too steep, so each sweep
   // visits those (sorted, so sweeps alternate direction over the same order). Stop when every
-  // slope is within a relative 1e-9 of the dynamic angle.
+  // slope is within a relative 1e-9 of the dynamic angle. The first sweep's pairs come from the
+  // runs that have a pair steeper than the dynamic angle (steepest() found their largest drop).
   active_.clear();
-  for (std::size_t k = 0; k < pairs_.size(); ++k)
-    if (std::abs(h[pairs_[k].b] - h[pairs_[k].a]) > pairs_[k].limit)
-      active_.push_back(k);
+  for (const Run& r : runs_) {
+    if (!(r.largest_drop > r.limit))
+      continue;
+    for (Index i = 0; i < r.count; ++i)
+      if (std::abs(h[r.b0 + i] - h[r.a0 + i]) > r.limit)
+        active_.push_back(r.first + i);
+  }
   for (report.sweeps = 1; report.sweeps <= settings_.max_sweeps && !active_.empty();
        ++report.sweeps) {
     const bool forward = report.sweeps % 2 == 1; // alternate so sand runs down either side
@@ -156,7 +192,7 @@ AvalancheReport Avalanches::relax(std::span<double> h, std::span<const double> f
       report.moved += exchange_at_once(colour_0, h, floor);
       report.moved += exchange_in_order(along_x, false, h, floor);
     }
-    for (std::size_t k : next_)
+    for (Index k : next_)
       queued_[k] = 0;
     std::sort(next_.begin(), next_.end());
     active_.swap(next_);

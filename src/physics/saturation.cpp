@@ -5,6 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include "dunes/largest.hpp"
+
 namespace dunes {
 
 double relaxation_weight(const SaturationSettings& s) {
@@ -121,8 +123,7 @@ void relax_flux_rows(std::span<const double> q_sat, std::span<const double> cove
     // leaving the last cell (close to its saturated value); one affine sweep closes it (§10.3).
     std::array<double, interleaved_rows> scale{};
     for (std::size_t k = 0; k < count; ++k) {
-      for (std::size_t i = 0; i < nx; ++i)
-        scale[k] = std::max(scale[k], std::abs(row_q_sat[k][i]));
+      scale[k] = largest_magnitude({row_q_sat[k], nx});
       row_q[k][0] = row_q_sat[k][nx - 1];
     }
     std::size_t n_active = count;

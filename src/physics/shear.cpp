@@ -91,7 +91,7 @@ void ShearKernel::perturbation(std::span<const double> surface, std::span<double
   for (std::size_t r = 0; r < rows_; ++r) {
     std::complex<double>* spec = spectrum_ + r * n_modes;
     for (std::size_t m = 0; m < n_modes; ++m)
-      spec[m] *= symbol_[m];
+      spec[m] = finite_product(spec[m], symbol_[m]);
   }
   fftw_execute(static_cast<fftw_plan>(backward_));
   for (std::size_t r = 0; r < rows_; ++r)
@@ -100,8 +100,11 @@ void ShearKernel::perturbation(std::span<const double> surface, std::span<double
 
 void total_shear_stress(double tau0, std::span<const double> tau_hat1,
                         std::span<const unsigned char> in_bubble, std::span<double> tau) {
-  for (std::size_t i = 0; i < tau.size(); ++i)
-    tau[i] = in_bubble[i] ? 0.0 : std::max(0.0, tau0 * (1.0 + tau_hat1[i]));
+  for (std::size_t i = 0; i < tau.size(); ++i) {
+    const double t = tau0 * (1.0 + tau_hat1[i]);
+    const double positive = t > 0.0 ? t : 0.0; // std::max(0, t) as a select that vectorises
+    tau[i] = in_bubble[i] ? 0.0 : positive;
+  }
 }
 
 } // namespace dunes

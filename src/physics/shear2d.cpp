@@ -106,8 +106,8 @@ void ShearKernel2D::perturbation(std::span<const double> surface, std::span<doub
   }
   fftw_execute(static_cast<fftw_plan>(forward_));
   for (std::size_t k = 0; k < symbol_x_.size(); ++k) {
-    spectrum_y_[k] = spectrum_[k] * symbol_y_[k];
-    spectrum_[k] *= symbol_x_[k];
+    spectrum_y_[k] = finite_product(spectrum_[k], symbol_y_[k]);
+    spectrum_[k] = finite_product(spectrum_[k], symbol_x_[k]);
   }
   fftw_execute(static_cast<fftw_plan>(backward_));
   for (std::size_t j = 0; j < ny_; ++j)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dunes/largest.hpp"
+
 namespace dunes {
 
 namespace {
@@ -83,18 +85,11 @@ void SaturatedFlux::operator()(std::span<const double> tau, std::span<const doub
 }
 
 double SaturatedFlux::largest_derivative(std::span<const double> tau) const {
-  double largest = 0.0;
-  if (exponent_ == 1.5 || exponent_ == 1.0) {
-    // These derivatives never decrease with tau, even rounded (sqrt and products by a positive
-    // constant keep the order), so the largest is the one at the largest stress.
-    double tau_max = 0.0;
-    for (double t : tau)
-      tau_max = std::max(tau_max, t);
-    return tau.empty() ? 0.0 : std::max(largest, derivative(tau_max));
-  }
-  for (double t : tau)
-    largest = std::max(largest, derivative(t));
-  return largest;
+  // These derivatives never decrease with tau, even rounded (sqrt and products by a positive
+  // constant keep the order), so the largest is the one at the largest stress.
+  if (exponent_ == 1.5 || exponent_ == 1.0)
+    return tau.empty() ? 0.0 : std::max(0.0, derivative(largest(tau)));
+  return largest_of(tau.size(), [&](std::size_t i) { return derivative(tau[i]); });
 }
 
 double SaturatedFlux::derivative(double tau) const {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "dunes/largest.hpp"
+
 namespace dunes {
 
 namespace {
@@ -44,13 +46,76 @@ void add_transverse_tendency(std::span<const double> qy, std::size_t nx, double 
       dhdt[j * nx + i] -= (qy[(j + 1) * nx + i] - qy[j * nx + i]) * inv_dy;
 }
 
+namespace {
+double positive_part(double v) {
+  return v > 0.0 ? v : 0.0; // a plain select, unlike std::max, so that loops vectorise
+}
+
+// What cell c may give (m) and what its outgoing transverse fluxes would take (m), as the
+// formulas read (the share of a cell that gives too much needs them exactly).
+struct Outflow {
+  double budget, wanted, out;
+};
+Outflow outflow(double cover, double inflow, double dx, double dt, double dy, double down,
+                double up) {
+  const double out = positive_part(-down) + positive_part(up); // over faces j and j + 1
+  return {positive_part(cover + inflow / dx), out * dt / dy, out};
+}
+} // namespace
+
+void limit_transverse_outflow(std::span<const double> h, std::span<const double> floor,
+                              std::span<const double> qx, double dx, double dt, std::size_t nx,
+                              const TransverseSettings& s, std::span<double> qy,
+                              std::span<double> share) {
+  const std::size_t ny = h.size() / nx;
+  const double dy = s.dy, inv_dx = 1.0 / dx, inv_dy = 1.0 / dy;
+  for (std::size_t j = 0; j < ny; ++j) {
+    const double* cover_top = h.data() + j * nx;
+    const double* cover_bottom = floor.data() + j * nx;
+    const double* faces_x = qx.data() + j * (nx + 1);
+    const double* faces_y = qy.data() + j * nx; // faces j, then j + 1 at nx further
+    double* factor = share.data() + j * nx;
+    // Most cells have plenty (or give nothing): decided with products by the reciprocals, which
+    // differ from the quotients by a few ulps, so the test is sure unless both sides agree to
+    // 1e-12 relative. The others, and the cells that do give too much, are settled with the
+    // divisions below, exactly as the formulas read.
+    for (std::size_t i = 0; i < nx; ++i) {
+      const double cover = cover_top[i] - cover_bottom[i];
+      const double inflow = dt * (faces_x[i] - faces_x[i + 1]) * inv_dx;
+      const double out = positive_part(-faces_y[i]) + positive_part(faces_y[i + nx]);
+      const double wanted = out * dt * inv_dy;
+      const double margin = 1e-12 * (std::abs(cover) + std::abs(inflow) + wanted);
+      const bool enough = out == 0.0 || wanted + margin < positive_part(cover + inflow);
+      factor[i] = enough ? 1.0 : -1.0;
+    }
+    for (std::size_t i = 0; i < nx; ++i) {
+      if (factor[i] > 0.0)
+        continue;
+      const Outflow o = outflow(cover_top[i] - cover_bottom[i], dt * (faces_x[i] - faces_x[i + 1]),
+                                dx, dt, dy, faces_y[i], faces_y[i + nx]);
+      factor[i] = o.wanted > o.budget ? (1.0 - 1e-12) * o.budget * dy / (o.out * dt) : 1.0;
+    }
+  }
+  for (std::size_t j = 0; j <= ny; ++j) {
+    // Donor: the slice below for a flux towards +y, the slice above otherwise (periodic wrap;
+    // with walls faces 0 and ny carry nothing).
+    const std::size_t below = (j == 0 ? ny : j) - 1, above = j == ny ? 0 : j;
+    const double* from_below = share.data() + below * nx;
+    const double* from_above = share.data() + above * nx;
+    double* face = qy.data() + j * nx;
+    for (std::size_t i = 0; i < nx; ++i) { // a zero flux stays zero (the factors are finite)
+      const double below_factor = from_below[i], above_factor = from_above[i];
+      face[i] *= face[i] > 0.0 ? below_factor : above_factor;
+    }
+  }
+  // On a periodic y axis faces 0 and ny are one face with one donor, so both copies were
+  // scaled alike and still agree.
+}
+
 double largest_diffusivity(std::span<const double> flux, const TransverseSettings& s) {
   if (s.law == TransverseLaw::linear)
     return s.diffusivity;
-  double q = 0.0;
-  for (double v : flux)
-    q = std::max(q, std::abs(v));
-  return s.deflection * q;
+  return s.deflection * largest_magnitude(flux);
 }
 
 double transverse_stable_step(double diffusivity, double dy) {

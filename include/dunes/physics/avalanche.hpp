@@ -8,6 +8,7 @@
 // relax along x one by one (rows do not interact there), then the pairs across rows in two
 // colours, each colour a set of pairs mapped onto itself by the mirror and applied at once.
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -31,30 +32,44 @@ struct AvalancheReport {
   double max_slope = 0.0; // steepest remaining slope
 };
 
-// Relaxes h (m) over the floor h_ne; `work` holds scratch space between calls.
+// Relaxes h (m) over the floor h_ne. Everything a relaxation needs is allocated here, once, so
+// relax() allocates nothing.
 class Avalanches {
 public:
   Avalanches(const BedLayout& layout, const AvalancheSettings& settings);
   AvalancheReport relax(std::span<double> h, std::span<const double> floor);
 
 private:
+  using Index = std::uint32_t; // of cells and pairs: compact lists, cache-friendly scans
   struct Pair {
-    std::size_t a, b; // the two cells; b is downstream (+x) or the next row (+y) of a
-    double limit;     // largest height difference at the dynamic angle (m)
+    Index a, b; // the two cells; b is downstream (+x) or the next row (+y) of a
   };
-  using Range = std::span<const std::size_t>;
-  double steepest(std::span<const double> h) const;
+  // A run of consecutive pairs (first .. first + count) between cells a0 + i and b0 + i: a row's
+  // pairs along x, its wrap pair, or the pairs between two rows. Scans go run by run over
+  // contiguous cells rather than pair by pair.
+  struct Run {
+    Index first, a0, b0, count;
+    double limit;        // largest height difference at the dynamic angle (m)
+    double spacing;      // limit / tan_dynamic: the cell distance of the slope (m)
+    double largest_drop; // of the last scan (m)
+  };
+  using Range = std::span<const Index>;
+  double steepest(std::span<const double> h);
   double exchange_in_order(Range pairs, bool forward, std::span<double> h,
                            std::span<const double> floor);
   double exchange_at_once(Range pairs, std::span<double> h, std::span<const double> floor);
   void queue_neighbours(const Pair& p);
   BedLayout layout_;
   AvalancheSettings settings_;
-  std::vector<Pair> pairs_; // x pairs (by cell), then y pairs of colour 0, then of colour 1
-  std::size_t first_y_ = 0, first_colour_1_ = 0;   // where the y pairs and their colour 1 begin
-  std::vector<double> proposed_, giving_;          // scratch of exchange_at_once
-  std::vector<std::vector<std::size_t>> touching_; // pairs that share a cell, by cell
-  std::vector<std::size_t> active_, next_;
+  double limit_x_, limit_y_; // the dynamic-angle drop between neighbours along x and y (m)
+  std::vector<Pair> pairs_;  // x pairs (by cell), then y pairs of colour 0, then of colour 1
+  std::vector<Run> runs_;    // every pair once, in the order of pairs_
+  Index first_y_ = 0, first_colour_1_ = 0; // where the y pairs and their colour 1 begin
+  std::vector<double> proposed_, giving_;  // scratch of exchange_at_once
+  // Pairs that share a cell, by cell: those of cell c are touching_[touching_start_[c] ..
+  // touching_start_[c + 1]).
+  std::vector<Index> touching_start_, touching_;
+  std::vector<Index> active_, next_;
   std::vector<unsigned char> queued_;
 };
 

@@ -12,6 +12,12 @@
 
 namespace dunes {
 
+// z w for finite factors: the product std::complex gives, without its recovery of infinite
+// parts from NaN (a call per mode that keeps the symbol loops from vectorising).
+inline std::complex<double> finite_product(std::complex<double> z, std::complex<double> w) {
+  return {z.real() * w.real() - z.imag() * w.imag(), z.real() * w.imag() + z.imag() * w.real()};
+}
+
 // Length of the transform along x: the ring itself, or an open domain zero-padded to the next
 // power of two of at least 2 nx (§10.2).
 std::size_t padded_transform_size(std::size_t nx, bool periodic);

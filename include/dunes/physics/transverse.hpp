@@ -30,6 +30,17 @@ void transverse_fluxes(std::span<const double> h, std::span<const double> flux, 
 void add_transverse_tendency(std::span<const double> qy, std::size_t nx, double dy,
                              std::span<double> dhdt);
 
+// Scales the transverse fluxes qy down where a cell would give more across the slices, in a step
+// of dt (s), than it has left after the streamwise part of the step: its cover h - floor plus dt
+// times its streamwise net inflow from the x-face fluxes qx (ny x (nx+1), spacing dx). The
+// outgoing fluxes of a cell shrink together, to a hair below what it has; each face has one
+// donor, so the update stays conservative, and ignoring transverse inflow keeps it safe.
+// `share` (ny x nx) is scratch: the factor of each donor.
+void limit_transverse_outflow(std::span<const double> h, std::span<const double> floor,
+                              std::span<const double> qx, double dx, double dt, std::size_t nx,
+                              const TransverseSettings& s, std::span<double> qy,
+                              std::span<double> share);
+
 // The largest diffusivity the fluxes use (m^2/s), and the explicit step it allows: the
 // transverse modes are real and negative, down to -4 D / dy^2, and SSP-RK3 is stable on the
 // negative real axis to 2.51.
