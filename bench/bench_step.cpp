@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "cone_bed.hpp"
 #include "dunes/initial.hpp"
 #include "dunes/integrators/explicit.hpp"
 #include "dunes/model.hpp"
@@ -92,25 +93,13 @@ void BM_ProfileStep(benchmark::State& st) {
                                                      benchmark::Counter::kInvert);
 }
 
-// A subaqueous cone (0.1 m radius, 30 mm high, steeper than repose) on nx x ny cells of 2 mm,
-// advanced 20 steps so that it has avalanched and grown a bubble.
+// The cone of cone_bed.hpp, advanced 20 steps so that it has avalanched and grown a bubble.
 void BM_SlicedStep(benchmark::State& st) {
   const auto nx = static_cast<std::size_t>(st.range(0)), ny = static_cast<std::size_t>(st.range(1));
-  const double d = 2e-3;
-  ModelParams p;
-  p.grid = {nx, d * static_cast<double>(nx), Boundary::periodic};
-  p.slices = {
-      ny, d * static_cast<double>(ny), true, Coupling::flux_proportional, 0.0, st.range(2) != 0};
-  std::vector<double> floor(nx * ny, 0.0);
+  bench::ConeBed bed(nx, ny, st.range(2) != 0);
   State s;
-  s.h.resize(nx * ny);
-  for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i)
-      s.h[j * nx + i] = std::max(
-          1e-4,
-          0.03 - 0.3 * std::hypot(d * (static_cast<double>(i) - 0.3 * static_cast<double>(nx)),
-                                  d * (static_cast<double>(j) - 0.5 * static_cast<double>(ny))));
-  SlicedModel model(p, floor);
+  s.h = bed.h;
+  SlicedModel model(bed.params, bed.floor);
   ExplicitStepper stepper(model);
   StepControl control;
   for (int k = 0; k < 20; ++k)
@@ -126,20 +115,20 @@ void BM_SlicedStep(benchmark::State& st) {
 }
 
 // The transforms of one flux evaluation: rows of n cells (batched, `rows` of them), or one 2D
-// transform of rows x n with two inverse transforms (tau_x and tau_y) when `two_d` is set.
-// Measured plans: the fastest transforms FFTW has, the floor a step is compared with.
-void BM_FftPairs(benchmark::State& st) {
+// transform of rows x n with two inverse transforms (tau_x and tau_y) when `two_d` is set, with
+// plans of the given planner level.
+void fft_pairs(benchmark::State& st, unsigned planner) {
   const int n = static_cast<int>(st.range(0)), rows = static_cast<int>(st.range(1));
   const bool two_d = st.range(2) != 0;
   const int modes = n / 2 + 1;
   double* real = fftw_alloc_real(static_cast<std::size_t>(n * rows));
   fftw_complex* spec = fftw_alloc_complex(static_cast<std::size_t>(modes * rows));
-  fftw_plan fwd = two_d ? fftw_plan_dft_r2c_2d(rows, n, real, spec, FFTW_MEASURE)
+  fftw_plan fwd = two_d ? fftw_plan_dft_r2c_2d(rows, n, real, spec, planner)
                         : fftw_plan_many_dft_r2c(1, &n, rows, real, nullptr, 1, n, spec, nullptr, 1,
-                                                 modes, FFTW_MEASURE);
-  fftw_plan bwd = two_d ? fftw_plan_dft_c2r_2d(rows, n, spec, real, FFTW_MEASURE)
+                                                 modes, planner);
+  fftw_plan bwd = two_d ? fftw_plan_dft_c2r_2d(rows, n, spec, real, planner)
                         : fftw_plan_many_dft_c2r(1, &n, rows, spec, nullptr, 1, modes, real,
-                                                 nullptr, 1, n, FFTW_MEASURE);
+                                                 nullptr, 1, n, planner);
   for (int i = 0; i < n * rows; ++i)
     real[i] = 1e-3 * (i % 17);
   for (auto _ : st) {
@@ -155,6 +144,17 @@ void BM_FftPairs(benchmark::State& st) {
   fftw_free(spec);
 }
 
+// Measured plans: the fastest transforms FFTW has, the floor a step is compared with.
+void BM_FftPairs(benchmark::State& st) {
+  fft_pairs(st, FFTW_MEASURE);
+}
+
+// Estimated plans, as the shear kernels make them (reproducible from run to run, see
+// physics/shear.hpp): what the step's transforms cost.
+void BM_FftPairsEstimated(benchmark::State& st) {
+  fft_pairs(st, FFTW_ESTIMATE);
+}
+
 } // namespace
 
 BENCHMARK(BM_ProfileStep)
@@ -164,12 +164,13 @@ BENCHMARK(BM_ProfileStep)
     ->Arg(65536)
     ->Unit(benchmark::kMicrosecond);
 // {n, rows, 2D}: the profile's transforms, one row of n cells.
-BENCHMARK(BM_FftPairs)
-    ->Args({1024, 1, 0})
-    ->Args({4096, 1, 0})
-    ->Args({16384, 1, 0})
-    ->Args({65536, 1, 0})
-    ->Unit(benchmark::kMicrosecond);
+void profile_sizes(benchmark::internal::Benchmark* b) {
+  for (std::int64_t n : {1024, 4096, 16384, 65536})
+    b->Args({n, 1, 0});
+  b->Unit(benchmark::kMicrosecond);
+}
+BENCHMARK(BM_FftPairs)->Apply(profile_sizes);
+BENCHMARK(BM_FftPairsEstimated)->Apply(profile_sizes);
 
 // {nx, ny, full}: sliced and full at 256 x 256 and 1024 x 256, full also at 512 x 512; each
 // step beside the transforms it needs.
@@ -181,4 +182,5 @@ void bed_sizes(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK(BM_SlicedStep)->Apply(bed_sizes);
 BENCHMARK(BM_FftPairs)->Apply(bed_sizes);
+BENCHMARK(BM_FftPairsEstimated)->Apply(bed_sizes);
 BENCHMARK_MAIN();

@@ -55,18 +55,13 @@ SlicedModel::SlicedModel(const ModelParams& params, std::vector<double> floor)
   fields_.tau.assign(n, 0.0);
   fields_.surface.assign(n, 0.0);
   fields_.q.assign(ny_ * (grid_.nx + 1), 0.0);
-  for (auto* v : {&tau_hat_, &q_sat_, &cover_})
-    v->assign(n, 0.0);
-  if (transverse()) {
-    flux_cell_.assign(n, 0.0);
-    budget_.assign(n, 0.0);
-  }
+  q_sat_.assign(n, 0.0);
+  cover_.assign(n, 0.0);
   relax_work_.assign(relax_flux_work_size(grid_.nx), 0.0);
   in_bubble_.assign(n, 0);
   if (full()) {
     shear2d_ = std::make_unique<ShearKernel2D>(grid_.nx, ny_, grid_.dx, dy_, grid_.periodic(),
                                                full_shear_symbol(params, scales_));
-    tau_hat_y_.assign(n, 0.0);
     deflection_.assign(n, 0.0);
     q_sat_y_.assign(n, 0.0);
     q_y_faces_.assign(ny_ * (grid_.nx + 1), 0.0);
@@ -149,16 +144,17 @@ void SlicedModel::face_fluxes(std::span<const double> h, double dt, std::span<do
   if (!transverse())
     return;
   // §4.3, §7: transverse transport from the slope across the slices; the flux-proportional
-  // law scales with the streamwise flux at each cell.
+  // law scales with the streamwise flux at each cell (held where q_s was: it is spent).
   const std::size_t nx = grid_.nx;
+  const auto flux_cell = std::span(q_sat_);
   for (std::size_t j = 0; j < ny_; ++j)
     for (std::size_t i = 0; i < nx; ++i)
-      flux_cell_[j * nx + i] =
+      flux_cell[j * nx + i] =
           0.5 * (std::abs(qx[j * (nx + 1) + i]) + std::abs(qx[j * (nx + 1) + i + 1]));
   const auto qy = q.subspan(nxf);
   if (params_.slices.coupling != Coupling::none) {
-    transverse_fluxes(h, flux_cell_, nx, transverse_, qy);
-    largest_diffusivity_ = largest_diffusivity(flux_cell_, transverse_);
+    transverse_fluxes(h, flux_cell, nx, transverse_, qy);
+    largest_diffusivity_ = largest_diffusivity(flux_cell, transverse_);
   } else {
     std::fill(qy.begin(), qy.end(), 0.0);
     largest_diffusivity_ = 0.0;
@@ -166,7 +162,13 @@ void SlicedModel::face_fluxes(std::span<const double> h, double dt, std::span<do
   if (full())
     add_deflected_flux(qy);
   if (dt > 0.0)
-    limit_transverse_outflow(h, floor_, qx, grid_.dx, dt, nx, transverse_, qy, budget_);
+    limit_transverse(h, qx, dt, qy);
+}
+
+void SlicedModel::limit_transverse(std::span<const double> h, std::span<const double> qx, double dt,
+                                   std::span<double> qy) {
+  // The shares go where the cover was: it is spent once the streamwise fluxes are limited.
+  limit_transverse_outflow(h, floor_, qx, grid_.dx, dt, grid_.nx, transverse_, qy, cover_);
 }
 
 void SlicedModel::fluxes_along_flow(std::span<const double> h, std::span<const double> floor,
@@ -192,17 +194,19 @@ void SlicedModel::fluxes_along_flow(std::span<const double> h, std::span<const d
   }
   if (full()) {
     // §2.4: both components; the stress magnitude drives transport along the stress vector.
-    shear2d_->perturbation(surface, tau_hat_, tau_hat_y_);
+    // The perturbations land in tau and deflection_, which they become cell by cell.
+    shear2d_->perturbation(surface, tau, deflection_);
+    const double tau0 = scales_.tau0;
     for (std::size_t c = 0; c < cells(); ++c) {
-      const double tx = scales_.tau0 * (1.0 + tau_hat_[c]), ty = scales_.tau0 * tau_hat_y_[c];
+      const double tx = tau0 * (1.0 + tau[c]), ty = tau0 * deflection_[c];
       const bool moving = !in_bubble_[c] && tx > 0.0;
       tau[c] = moving ? std::hypot(tx, ty) : 0.0;
       // sin of the stress's angle to x: bounded where tau_x is small (the lee), where tan is not
       deflection_[c] = moving ? ty / tau[c] : 0.0;
     }
   } else {
-    shear_.perturbation(surface, tau_hat_);
-    total_shear_stress(scales_.tau0, tau_hat_, in_bubble_, tau);
+    shear_.perturbation(surface, tau);
+    total_shear_stress(scales_.tau0, in_bubble_, tau);
   }
 
   // §4.2-4.3: saturated flux with the slope of the bed along the flow (the slopes are put in
@@ -282,8 +286,7 @@ void SlicedModel::limit_fluxes(std::span<const double> h, double dt, std::span<d
   }
   std::copy(qx.begin(), qx.end(), fields_.q.begin());
   if (transverse())
-    limit_transverse_outflow(h, floor_, qx, grid_.dx, dt, grid_.nx, transverse_, q.subspan(nxf),
-                             budget_);
+    limit_transverse(h, qx, dt, q.subspan(nxf));
 }
 
 void SlicedModel::tendency(std::span<const double> q, std::span<double> dhdt) const {

@@ -98,6 +98,8 @@ private:
   // The floor limit of qx (flow's frame) for the sand cover in cover_.
   void limit_to_cover(double dt, std::span<double> qx);
   void add_deflected_flux(std::span<double> qy) const;
+  void limit_transverse(std::span<const double> h, std::span<const double> qx, double dt,
+                        std::span<double> qy);
   // Mirrors every slice of a cell field, or of the x-faces, in place.
   void mirror_slices(std::span<double> cells) const;
   void mirror_slice_faces(std::span<double> faces) const;
@@ -123,12 +125,12 @@ private:
   double largest_diffusivity_ = 0.0; // of the last transverse evaluation (m^2/s)
 
   FluxFields fields_;
-  // Work buffers, allocated once (h_flow_ once a flow reverses; flux_cell_ and budget_, the
-  // transverse limit's shares, with transverse transport), so that a step allocates nothing.
-  std::vector<double> h_flow_, tau_hat_, q_sat_, cover_, flux_cell_, budget_, relax_work_;
-  // Full 3D: tau_hat_y; sin of the stress angle, then the relaxed y flux at cells; q_s,y; the y
-  // flux on x-faces.
-  std::vector<double> tau_hat_y_, deflection_, q_sat_y_, q_y_faces_;
+  // Work buffers, allocated once (h_flow_ once a flow reverses), so that a step allocates
+  // nothing; q_sat_ and cover_ serve the transverse part of an evaluation too, once spent.
+  std::vector<double> h_flow_, q_sat_, cover_, relax_work_;
+  // Full 3D: tau_hat_y, then sin of the stress angle, then the relaxed y flux at cells; q_s,y;
+  // the y flux on x-faces.
+  std::vector<double> deflection_, q_sat_y_, q_y_faces_;
   std::vector<unsigned char> in_bubble_;
 };
 

@@ -27,13 +27,14 @@ double allowed_step(const SlicedModel& model, std::span<const double> dhdt,
 }
 
 ExplicitStepper::ExplicitStepper(const SlicedModel& model)
-    : q_(model.flux_size()), dhdt_(model.cells()), h1_(model.cells()), h2_(model.cells()) {}
+    : q_(model.flux_size()), dhdt_(model.cells()), stage_(model.cells()) {}
 
+template <class Combine>
 void ExplicitStepper::euler(const SlicedModel& model, const std::vector<double>& h_from, double dt,
-                            std::vector<double>& h_to) {
+                            std::vector<double>& h_to, Combine combine) {
   model.tendency(q_, dhdt_);
   for (std::size_t i = 0; i < h_to.size(); ++i)
-    h_to[i] = h_from[i] + dt * dhdt_[i];
+    h_to[i] = combine(h_from[i] + dt * dhdt_[i], i);
 }
 
 StepReport ExplicitStepper::step(SlicedModel& model, State& s, const StepControl& c,
@@ -50,21 +51,20 @@ StepReport ExplicitStepper::step(SlicedModel& model, State& s, const StepControl
 
   // SSP-RK3 (Shu & Osher 1988): h1 = h + dt f(h); h2 = 3/4 h + 1/4 (h1 + dt f(h1));
   // h^{n+1} = 1/3 h + 2/3 (h2 + dt f(h2)). Effective weights of the stage fluxes: 1/6, 1/6, 2/3.
+  // h2 overwrites h1 in stage_, and h^{n+1} is written into h: one stage buffer.
   model.limit_fluxes(h, dt, q_);
   account_boundaries(model, q_, dt / 6.0, s);
-  euler(model, h, dt, h1_);
+  euler(model, h, dt, stage_, [](double h1, std::size_t) { return h1; });
 
-  model.face_fluxes(h1_, dt, q_);
+  model.face_fluxes(stage_, dt, q_);
   account_boundaries(model, q_, dt / 6.0, s);
-  euler(model, h1_, dt, h2_);
-  for (std::size_t i = 0; i < h.size(); ++i)
-    h2_[i] = 0.75 * h[i] + 0.25 * h2_[i];
+  euler(model, stage_, dt, stage_,
+        [&h](double euler_h1, std::size_t i) { return 0.75 * h[i] + 0.25 * euler_h1; });
 
-  model.face_fluxes(h2_, dt, q_);
+  model.face_fluxes(stage_, dt, q_);
   account_boundaries(model, q_, 2.0 * dt / 3.0, s);
-  euler(model, h2_, dt, h1_);
-  for (std::size_t i = 0; i < h.size(); ++i)
-    h[i] = h[i] / 3.0 + 2.0 * h1_[i] / 3.0;
+  euler(model, stage_, dt, h,
+        [&h](double euler_h2, std::size_t i) { return h[i] / 3.0 + 2.0 * euler_h2 / 3.0; });
 
   r.avalanche = model.relax(h);
   s.time += dt;

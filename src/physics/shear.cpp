@@ -98,10 +98,10 @@ void ShearKernel::perturbation(std::span<const double> surface, std::span<double
     std::copy(real_ + r * n_fft_, real_ + r * n_fft_ + nx_, tau_hat1.begin() + r * nx_);
 }
 
-void total_shear_stress(double tau0, std::span<const double> tau_hat1,
-                        std::span<const unsigned char> in_bubble, std::span<double> tau) {
+void total_shear_stress(double tau0, std::span<const unsigned char> in_bubble,
+                        std::span<double> tau) {
   for (std::size_t i = 0; i < tau.size(); ++i) {
-    const double t = tau0 * (1.0 + tau_hat1[i]);
+    const double t = tau0 * (1.0 + tau[i]);
     const double positive = t > 0.0 ? t : 0.0; // std::max(0, t) as a select that vectorises
     tau[i] = in_bubble[i] ? 0.0 : positive;
   }

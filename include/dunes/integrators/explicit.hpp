@@ -65,10 +65,13 @@ public:
                   double dt_limit) override;
 
 private:
-  // One forward-Euler stage from h_from into h_to with fluxes q (already limited for dt).
+  // One forward-Euler stage from h_from with the fluxes in q_ (already limited for dt), each
+  // cell's value passed through combine(value, cell) into h_to. h_to may be h_from (each cell
+  // reads only its own).
+  template <class Combine>
   void euler(const SlicedModel& model, const std::vector<double>& h_from, double dt,
-             std::vector<double>& h_to);
-  std::vector<double> q_, dhdt_, h1_, h2_;
+             std::vector<double>& h_to, Combine combine);
+  std::vector<double> q_, dhdt_, stage_; // stage_: h1, then h2
 };
 
 } // namespace dunes

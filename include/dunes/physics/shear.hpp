@@ -53,8 +53,8 @@ private:
 };
 
 // Total stress from the perturbation, physics.md §2.1: tau = tau0 (1 + tau_hat1), clipped at 0,
-// and 0 inside a separation bubble (§3).
-void total_shear_stress(double tau0, std::span<const double> tau_hat1,
-                        std::span<const unsigned char> in_bubble, std::span<double> tau);
+// and 0 inside a separation bubble (§3). `tau` holds tau_hat1 on entry (in place: no buffer).
+void total_shear_stress(double tau0, std::span<const unsigned char> in_bubble,
+                        std::span<double> tau);
 
 } // namespace dunes
