@@ -53,6 +53,7 @@ add_library(dunes_core
   src/physics/stability.cpp
   src/physics/transverse.cpp
   src/model.cpp
+  src/model_along_flow.cpp
   src/initial.cpp
   src/integrators/explicit.cpp
   src/integrators/adaptive.cpp

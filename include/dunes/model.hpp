@@ -94,9 +94,15 @@ private:
   // Streamwise fluxes of every slice for a flow in +x (h and floor in the flow's frame).
   void fluxes_along_flow(std::span<const double> h, std::span<const double> floor, double dt,
                          std::span<double> qx);
+  // Stress, saturated flux, relaxation and floor limit of `rows` slices from `first`, once the
+  // stress perturbation is in fields_.tau (and deflection_); src/model_along_flow.cpp.
+  void fluxes_of_rows(std::size_t first, std::size_t rows, std::span<const double> h,
+                      std::span<const double> floor, double influx, double dt,
+                      std::span<double> qx);
   void limit_along_flow(std::span<const double> h, double dt, std::span<double> qx);
-  // The floor limit of qx (flow's frame) for the sand cover in cover_.
-  void limit_to_cover(double dt, std::span<double> qx);
+  // The floor limit of the x-faces of `rows` slices from `first` (flow's frame) for the sand
+  // cover in cover_.
+  void limit_to_cover(std::size_t first, std::size_t rows, double dt, std::span<double> qx);
   void add_deflected_flux(std::span<double> qy) const;
   void limit_transverse(std::span<const double> h, std::span<const double> qx, double dt,
                         std::span<double> qy);

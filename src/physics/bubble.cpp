@@ -67,9 +67,23 @@ std::size_t separation_envelope(std::span<const double> h, double dx, bool perio
     return j == n ? 0.0 : h[i] - h[j];
   };
 
+  // The first cell from i on whose lee is steep enough for a brink. Brinks are rare, so the
+  // interior is tested four cells at a time, without a branch per cell.
+  auto next_steep_lee = [&](std::size_t i) {
+    for (; i + 4 < n; i += 4) {
+      const bool gentle = (h[i] - h[i + 1] <= steep) & (h[i + 1] - h[i + 2] <= steep) &
+                          (h[i + 2] - h[i + 3] <= steep) & (h[i + 3] - h[i + 4] <= steep);
+      if (!gentle)
+        break;
+    }
+    while (i < n && lee_drop(i) <= steep)
+      ++i;
+    return i;
+  };
+
   std::size_t count = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (in_bubble[i] || lee_drop(i) <= steep)
+  for (std::size_t i = next_steep_lee(0); i < n; i = next_steep_lee(i + 1)) {
+    if (in_bubble[i])
       continue;
     const std::size_t up = ring.behind(i);
     if (up != n && lee_drop(up) > steep)

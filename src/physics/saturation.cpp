@@ -46,7 +46,7 @@ std::array<double, K> sweep(const SweepRows<K>& rows, std::size_t n, double beta
 }
 
 // Rows relaxed together: enough independent recurrences to fill the pipelines.
-constexpr std::size_t interleaved_rows = 4;
+constexpr std::size_t interleaved_rows = relaxed_together;
 
 // Sweeps the rows listed in `active` (at most interleaved_rows of them).
 std::array<double, interleaved_rows> sweep_listed(std::span<const std::size_t> active,

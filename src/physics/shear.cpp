@@ -3,6 +3,7 @@
 #include <fftw3.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -70,20 +71,34 @@ ShearKernel::~ShearKernel() {
 void ShearKernel::perturbation(std::span<const double> surface, std::span<double> tau_hat1) {
   if (surface.size() != nx_ * rows_ || tau_hat1.size() != nx_ * rows_)
     throw std::invalid_argument("ShearKernel: field size differs from the grid");
-  for (std::size_t r = 0; r < rows_; ++r) {
-    const double* row = surface.data() + r * nx_;
-    double level = 0.0;
-    if (periodic_) {
+  // Each row's reference level. On a ring it is the row's mean, summed in order; four rows are
+  // summed side by side, so that their chains of additions overlap.
+  constexpr std::size_t side_by_side = 4;
+  std::array<double, side_by_side> level{};
+  for (std::size_t first = 0; first < rows_; first += side_by_side) {
+    const std::size_t count = std::min(side_by_side, rows_ - first);
+    const double* rows = surface.data() + first * nx_;
+    level = {};
+    if (!periodic_) // the mean of the row's two ends
+      for (std::size_t k = 0; k < count; ++k)
+        level[k] = 0.5 * (rows[k * nx_] + rows[k * nx_ + nx_ - 1]);
+    else if (count == side_by_side)
       for (std::size_t i = 0; i < nx_; ++i)
-        level += row[i];
-      level /= static_cast<double>(nx_);
-    } else {
-      level = 0.5 * (row[0] + row[nx_ - 1]);
+        for (std::size_t k = 0; k < side_by_side; ++k)
+          level[k] += rows[k * nx_ + i];
+    else
+      for (std::size_t k = 0; k < count; ++k)
+        for (std::size_t i = 0; i < nx_; ++i)
+          level[k] += rows[k * nx_ + i];
+    for (std::size_t k = 0; k < count; ++k) {
+      if (periodic_)
+        level[k] /= static_cast<double>(nx_);
+      const double* row = rows + k * nx_;
+      double* out = real_ + (first + k) * n_fft_;
+      for (std::size_t i = 0; i < nx_; ++i)
+        out[i] = row[i] - level[k];
+      std::fill(out + nx_, out + n_fft_, 0.0);
     }
-    double* out = real_ + r * n_fft_;
-    for (std::size_t i = 0; i < nx_; ++i)
-      out[i] = row[i] - level;
-    std::fill(out + nx_, out + n_fft_, 0.0);
   }
 
   fftw_execute(static_cast<fftw_plan>(forward_));

@@ -33,5 +33,8 @@ void relax_flux_rows(std::span<const double> q_sat, std::span<const double> cove
                      const SaturationSettings& s, bool periodic, double influx, std::span<double> q,
                      std::span<double> work);
 std::size_t relax_flux_work_size(std::size_t nx);
+// How many rows relax_flux_rows sweeps side by side: a caller that relaxes its rows a group at a
+// time does best with groups of this many.
+inline constexpr std::size_t relaxed_together = 4;
 
 } // namespace dunes
