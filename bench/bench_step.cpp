@@ -2,6 +2,8 @@
 // transforms it needs. One SSP-RK3 step evaluates the fluxes three times, so it needs three
 // r2c + c2r pairs: 1D, batched over the slices, or 2D with a second c2r for tau_y (full).
 //   build/release/bench/bench_step --benchmark_repetitions=5 --benchmark_report_aggregates_only
+// The step benchmarks also count the heap allocations made inside the timed steps
+// (allocation_counter.cpp): `allocs_per_step` must be 0.
 #include <benchmark/benchmark.h>
 #include <fftw3.h>
 
@@ -11,6 +13,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "allocation_counter.hpp"
+#include "cone_bed.hpp"
 #include "dunes/initial.hpp"
 #include "dunes/integrators/explicit.hpp"
 #include "dunes/model.hpp"
@@ -19,7 +23,18 @@ using namespace dunes;
 
 namespace {
 
-// Flume case c on a 6 m ring of n cells, advanced until the heap has a slip face and a bubble.
+// Runs `step` once per benchmark iteration and reports the heap allocations per step.
+template <class Step> void time_steps(benchmark::State& st, Step&& step) {
+  const long before = bench::heap_allocations();
+  for (auto _ : st)
+    step();
+  const long allocations = bench::heap_allocations() - before;
+  st.counters["allocs_per_step"] =
+      static_cast<double>(allocations) /
+      static_cast<double>(std::max<benchmark::IterationCount>(1, st.iterations()));
+}
+
+// Flume case c on a 6 m ring of n cells.
 struct FlumeStep {
   ModelParams params;
   InitialBed bed;
@@ -33,53 +48,66 @@ struct FlumeStep {
   }
 };
 
+// The flume heap advanced 1 s, until it has a slip face and a bubble (so the bubble and the
+// avalanches work too). Beyond 4096 cells the steps get short, so the bed is developed on 4096
+// cells and interpolated linearly (along the ring) onto n.
+std::vector<double> developed_flume_bed(std::size_t n) {
+  const std::size_t coarse = std::min<std::size_t>(n, 4096);
+  FlumeStep setup(coarse);
+  SlicedModel model(setup.params, setup.bed.floor);
+  ExplicitStepper stepper(model);
+  State s;
+  s.h = setup.bed.h;
+  StepControl control;
+  while (s.time < 1.0)
+    stepper.step(model, s, control, 1e9);
+  if (coarse == n)
+    return s.h;
+  std::vector<double> h(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x =
+        (static_cast<double>(i) + 0.5) * static_cast<double>(coarse) / static_cast<double>(n) -
+        0.5; // in coarse cells, from the first coarse centre
+    const double left = std::floor(x), w = x - left;
+    const auto a = static_cast<std::size_t>(left + static_cast<double>(coarse)) % coarse;
+    h[i] = (1.0 - w) * s.h[a] + w * s.h[(a + 1) % coarse];
+  }
+  return h;
+}
+
 void BM_ProfileStep(benchmark::State& st) {
   const auto n = static_cast<std::size_t>(st.range(0));
   FlumeStep setup(n);
   SlicedModel model(setup.params, setup.bed.floor);
   ExplicitStepper stepper(model);
   State s;
-  s.h = setup.bed.h;
+  s.h = developed_flume_bed(n);
   StepControl control;
-  while (s.time < 1.0) // a developed slip face, so the bubble and avalanches work too
-    stepper.step(model, s, control, 1e9);
-  for (auto _ : st) {
+  time_steps(st, [&] {
     stepper.step(model, s, control, 1e9);
     benchmark::DoNotOptimize(s.h.data());
-  }
+  });
   st.counters["cells"] = static_cast<double>(n);
   st.counters["ns_per_cell"] =
       benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
                                                      benchmark::Counter::kInvert);
 }
 
-// A subaqueous cone (0.1 m radius, 30 mm high, steeper than repose) on nx x ny cells of 2 mm,
-// advanced 20 steps so that it has avalanched and grown a bubble.
+// The cone of cone_bed.hpp, advanced 20 steps so that it has avalanched and grown a bubble.
 void BM_SlicedStep(benchmark::State& st) {
   const auto nx = static_cast<std::size_t>(st.range(0)), ny = static_cast<std::size_t>(st.range(1));
-  const double d = 2e-3;
-  ModelParams p;
-  p.grid = {nx, d * static_cast<double>(nx), Boundary::periodic};
-  p.slices = {
-      ny, d * static_cast<double>(ny), true, Coupling::flux_proportional, 0.0, st.range(2) != 0};
-  std::vector<double> floor(nx * ny, 0.0);
+  bench::ConeBed bed(nx, ny, st.range(2) != 0);
   State s;
-  s.h.resize(nx * ny);
-  for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i)
-      s.h[j * nx + i] = std::max(
-          1e-4,
-          0.03 - 0.3 * std::hypot(d * (static_cast<double>(i) - 0.3 * static_cast<double>(nx)),
-                                  d * (static_cast<double>(j) - 0.5 * static_cast<double>(ny))));
-  SlicedModel model(p, floor);
+  s.h = bed.h;
+  SlicedModel model(bed.params, bed.floor);
   ExplicitStepper stepper(model);
   StepControl control;
   for (int k = 0; k < 20; ++k)
     stepper.step(model, s, control, 1e9);
-  for (auto _ : st) {
+  time_steps(st, [&] {
     stepper.step(model, s, control, 1e9);
     benchmark::DoNotOptimize(s.h.data());
-  }
+  });
   const double cells = static_cast<double>(nx * ny);
   st.counters["cells"] = cells;
   st.counters["ns_per_cell"] = benchmark::Counter(
@@ -87,20 +115,20 @@ void BM_SlicedStep(benchmark::State& st) {
 }
 
 // The transforms of one flux evaluation: rows of n cells (batched, `rows` of them), or one 2D
-// transform of rows x n with two inverse transforms (tau_x and tau_y) when `two_d` is set.
-// Measured plans: the fastest transforms FFTW has, the floor a step is compared with.
-void BM_FftPairs(benchmark::State& st) {
+// transform of rows x n with two inverse transforms (tau_x and tau_y) when `two_d` is set, with
+// plans of the given planner level.
+void fft_pairs(benchmark::State& st, unsigned planner) {
   const int n = static_cast<int>(st.range(0)), rows = static_cast<int>(st.range(1));
   const bool two_d = st.range(2) != 0;
   const int modes = n / 2 + 1;
   double* real = fftw_alloc_real(static_cast<std::size_t>(n * rows));
   fftw_complex* spec = fftw_alloc_complex(static_cast<std::size_t>(modes * rows));
-  fftw_plan fwd = two_d ? fftw_plan_dft_r2c_2d(rows, n, real, spec, FFTW_MEASURE)
+  fftw_plan fwd = two_d ? fftw_plan_dft_r2c_2d(rows, n, real, spec, planner)
                         : fftw_plan_many_dft_r2c(1, &n, rows, real, nullptr, 1, n, spec, nullptr, 1,
-                                                 modes, FFTW_MEASURE);
-  fftw_plan bwd = two_d ? fftw_plan_dft_c2r_2d(rows, n, spec, real, FFTW_MEASURE)
+                                                 modes, planner);
+  fftw_plan bwd = two_d ? fftw_plan_dft_c2r_2d(rows, n, spec, real, planner)
                         : fftw_plan_many_dft_c2r(1, &n, rows, spec, nullptr, 1, modes, real,
-                                                 nullptr, 1, n, FFTW_MEASURE);
+                                                 nullptr, 1, n, planner);
   for (int i = 0; i < n * rows; ++i)
     real[i] = 1e-3 * (i % 17);
   for (auto _ : st) {
@@ -116,15 +144,33 @@ void BM_FftPairs(benchmark::State& st) {
   fftw_free(spec);
 }
 
+// Measured plans: the fastest transforms FFTW has, the floor a step is compared with.
+void BM_FftPairs(benchmark::State& st) {
+  fft_pairs(st, FFTW_MEASURE);
+}
+
+// Estimated plans, as the shear kernels make them (reproducible from run to run, see
+// physics/shear.hpp): what the step's transforms cost.
+void BM_FftPairsEstimated(benchmark::State& st) {
+  fft_pairs(st, FFTW_ESTIMATE);
+}
+
 } // namespace
 
-BENCHMARK(BM_ProfileStep)->Arg(1024)->Arg(4096)->Arg(16384)->Unit(benchmark::kMicrosecond);
-// {n, rows, 2D}: the profile's transforms, one row of n cells.
-BENCHMARK(BM_FftPairs)
-    ->Args({1024, 1, 0})
-    ->Args({4096, 1, 0})
-    ->Args({16384, 1, 0})
+BENCHMARK(BM_ProfileStep)
+    ->Arg(1024)
+    ->Arg(4096)
+    ->Arg(16384)
+    ->Arg(65536)
     ->Unit(benchmark::kMicrosecond);
+// {n, rows, 2D}: the profile's transforms, one row of n cells.
+void profile_sizes(benchmark::internal::Benchmark* b) {
+  for (std::int64_t n : {1024, 4096, 16384, 65536})
+    b->Args({n, 1, 0});
+  b->Unit(benchmark::kMicrosecond);
+}
+BENCHMARK(BM_FftPairs)->Apply(profile_sizes);
+BENCHMARK(BM_FftPairsEstimated)->Apply(profile_sizes);
 
 // {nx, ny, full}: sliced and full at 256 x 256 and 1024 x 256, full also at 512 x 512; each
 // step beside the transforms it needs.
@@ -136,4 +182,5 @@ void bed_sizes(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK(BM_SlicedStep)->Apply(bed_sizes);
 BENCHMARK(BM_FftPairs)->Apply(bed_sizes);
+BENCHMARK(BM_FftPairsEstimated)->Apply(bed_sizes);
 BENCHMARK_MAIN();

@@ -21,12 +21,13 @@ namespace {
 struct Ring {
   std::size_t n;
   bool periodic;
-  // Index `offset` cells downstream of i, or n when it leaves an open domain.
+  // Index `offset` (at most n) cells downstream of i, or n when it leaves an open domain; no
+  // division, since the lee of every cell is looked at on every evaluation.
   std::size_t ahead(std::size_t i, std::size_t offset) const {
     const std::size_t j = i + offset;
-    if (periodic)
-      return j % n;
-    return j < n ? j : n;
+    if (j < n)
+      return j;
+    return periodic ? j - n : n;
   }
   std::size_t behind(std::size_t i) const { return i > 0 ? i - 1 : (periodic ? n - 1 : n); }
 };
@@ -66,9 +67,23 @@ std::size_t separation_envelope(std::span<const double> h, double dx, bool perio
     return j == n ? 0.0 : h[i] - h[j];
   };
 
+  // The first cell from i on whose lee is steep enough for a brink. Brinks are rare, so the
+  // interior is tested four cells at a time, without a branch per cell.
+  auto next_steep_lee = [&](std::size_t i) {
+    for (; i + 4 < n; i += 4) {
+      const bool gentle = (h[i] - h[i + 1] <= steep) & (h[i + 1] - h[i + 2] <= steep) &
+                          (h[i + 2] - h[i + 3] <= steep) & (h[i + 3] - h[i + 4] <= steep);
+      if (!gentle)
+        break;
+    }
+    while (i < n && lee_drop(i) <= steep)
+      ++i;
+    return i;
+  };
+
   std::size_t count = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (in_bubble[i] || lee_drop(i) <= steep)
+  for (std::size_t i = next_steep_lee(0); i < n; i = next_steep_lee(i + 1)) {
+    if (in_bubble[i])
       continue;
     const std::size_t up = ring.behind(i);
     if (up != n && lee_drop(up) > steep)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dunes/largest.hpp"
+
 namespace dunes {
 
 namespace {
@@ -52,6 +54,42 @@ SaturatedFlux::SaturatedFlux(const ModelParams& p)
     prefactor_ = p.transport.aeolian_coefficient * std::sqrt(p.transport.threshold_shields) * Q /
                  (buoyant * phi);
   }
+}
+
+void SaturatedFlux::operator()(std::span<const double> tau, std::span<const double> slope,
+                               std::span<double> q) const {
+  const std::size_t n = q.size();
+  // Locals, so that the stores to q cannot alias the coefficients.
+  const double tau_t = tau_t_, inv_mu = inv_mu_, prefactor = prefactor_;
+  // The threshold and the excess as in operator()(tau, slope); a cell below threshold gets 0
+  // (the select keeps sqrt off negative numbers; that value is discarded anyway).
+  auto excess = [&](std::size_t i) {
+    const double threshold = tau_t * (1.0 + slope[i] * inv_mu);
+    return tau[i] - (threshold > 0.0 ? threshold : 0.0);
+  };
+  if (exponent_ == 1.5) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = excess(i);
+      const double flux = prefactor * e * std::sqrt(e > 0.0 ? e : 0.0);
+      q[i] = e <= 0.0 ? 0.0 : flux;
+    }
+  } else if (exponent_ == 1.0) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = excess(i);
+      q[i] = e <= 0.0 ? 0.0 : prefactor * e;
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i)
+      q[i] = of_excess(excess(i));
+  }
+}
+
+double SaturatedFlux::largest_derivative(std::span<const double> tau) const {
+  // These derivatives never decrease with tau, even rounded (sqrt and products by a positive
+  // constant keep the order), so the largest is the one at the largest stress.
+  if (exponent_ == 1.5 || exponent_ == 1.0)
+    return tau.empty() ? 0.0 : std::max(0.0, derivative(largest(tau)));
+  return largest_of(tau.size(), [&](std::size_t i) { return derivative(tau[i]); });
 }
 
 double SaturatedFlux::derivative(double tau) const {
