@@ -1,24 +1,34 @@
 #!/usr/bin/python3
-"""Speed against accuracy on flume case c (heap -> steady -> stop -> reversed -> steady).
+"""Speed against accuracy on flume case c or on the barchan scene, each through its full cycle.
 
-Runs a converged reference (8192 cells, SSP-RK3 at a quarter of its stability limit), then a grid
-of resolutions and integrators (the grid.accuracy presets are SSP-RK3 at 1024, 2048 and 4096
-cells here, marked on the figure), and for each prints the wall time, steps, flux evaluations and
-the error against the reference in: the final profile (L2 over the reference's sand, after
-putting both crests at the same place), T_dev/t_c, T_rev/t_c and the developed Z/L. Writes the
-table (CSV) and the Pareto figure (error against wall time).
+Runs a converged reference, then a grid of resolutions and integrators, and for each prints the
+wall time, steps, flux evaluations (right-hand sides) and the error against the reference in:
+the final profile (L2 over the reference's sand, after putting both crests at the same place),
+T_dev/t_c, T_rev/t_c and the developed Z/L. Writes the table (CSV) and the Pareto figure (error
+against wall time) with the grid.accuracy presets marked.
 
-Usage: /usr/bin/python3 bench/accuracy_trade.py [--out DIR] [--nx 1024,2048,4096]
-       [--reference-nx 8192] [-j 1]
+  --scene flume    case c (heap -> steady -> stop -> reversed -> steady) on its 6 m ring;
+                   reference 8192 cells at a quarter of the stability limit; grid 1024, 2048,
+                   4096 cells (the presets "fast", "balanced", "accurate" on this ring).
+  --scene barchan  configs/barchan/aeolian_gaussian_hill.toml (hill -> barchan -> reversed),
+                   the central slice's profile and times; reference 768 x 192 cells; grid
+                   256 x 64, 384 x 96 and 512 x 128 (the scene itself, which is also the "fast"
+                   preset there: presets set nx only).
+
+Usage: /usr/bin/python3 bench/accuracy_trade.py [--scene flume|barchan] [--out DIR]
+       [--nx LIST] [--reference-nx N] [-j 1] [--resume] [--dunes PATH]
 The runs are serial by default so that wall times compare; -j 2 halves the time on two idle
-cores at the price of noisier timings.
+cores at the price of noisier timings. --resume keeps every run already finished in DIR.
 """
 import argparse
 import concurrent.futures as futures
 import csv
+import json
 import math
 import os
+import subprocess
 import sys
+import time
 
 import matplotlib
 
@@ -29,11 +39,8 @@ import numpy as np  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "validation"))
-import flume  # noqa: E402  (running a case and reading its summary)
+import flume  # noqa: E402  (running a flume case, phase attributes)
 
-REFERENCE = ("reference", ["time.cfl=0.25"])
-# grid.accuracy presets (SSP-RK3 at time.cfl 0.8): the nx they give on case c's 6 m ring.
-PRESETS = {1024: "fast", 2048: "balanced", 4096: "accurate"}
 INTEGRATORS = {  # label -> --set overrides
     "ssp_rk3 cfl 0.8": [],
     "ssp_rk3 cfl 0.4": ["time.cfl=0.4"],
@@ -43,22 +50,98 @@ INTEGRATORS = {  # label -> --set overrides
     "bogacki_shampine 1e-5": ['time.integrator="bogacki_shampine"',
                               "time.relative_tolerance=1e-5", "time.absolute_tolerance=1e-8"],
 }
+BARCHAN_SCENE = os.path.join(ROOT, "configs", "barchan", "aeolian_gaussian_hill.toml")
+SCENES = {
+    # reference (label, nx, overrides), default grid, presets by nx, the integrators run below
+    # the finest grid point and at it
+    "flume": {"reference": ("reference", 8192, ["time.cfl=0.25"]), "nx": "1024,2048,4096",
+              "presets": {1024: "fast", 2048: "balanced", 4096: "accurate"},
+              "integrators": list(INTEGRATORS), "finest": list(INTEGRATORS)},
+    # Bogacki-Shampine at 1e-5 (and 1e-8 m) is left out: on the barchan its error control
+    # takes steps far below the stability limit (32 x 8 cells: not done after 7 minutes,
+    # where the other integrators take 36 s).
+    "barchan": {"reference": ("reference", 768, []), "nx": "256,384,512",
+                "presets": {512: "fast"},
+                "integrators": [i for i in INTEGRATORS if i != "bogacki_shampine 1e-5"],
+                "finest": ["ssp_rk3 cfl 0.8", "bogacki_shampine 1e-3"]},
+}
+
+
+def run_barchan(nx, settings, out, dunes):
+    """The barchan scene at nx x nx/4 cells (the scene's aspect: dx = dy)."""
+    cmd = [dunes, "run", BARCHAN_SCENE, "-q", "--overwrite", "-o", out,
+           "--set", f"grid.nx={nx}", "--set", f"slices.ny={nx // 4}"]
+    for setting in settings:
+        cmd += ["--set", setting]
+    start = time.monotonic()
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"barchan at nx={nx}: {done.stderr.strip()}")
+    return time.monotonic() - start
+
+
+def run(scene, label, nx, settings, out_dir, dunes, resume):
+    """One grid point: its output and wall time, reused with --resume when already finished."""
+    name = f"{label.replace(' ', '_')}_nx{nx}"
+    path, record = (os.path.join(out_dir, f"{name}.{ext}") for ext in ("nc", "json"))
+    if resume and os.path.exists(record):
+        with open(record) as f:
+            return json.load(f)
+    if scene == "flume":
+        path, wall = flume.run_case("c", nx, out_dir, dunes, settings=settings, name=name)
+    else:
+        wall = run_barchan(nx, settings, path, dunes)
+    row = {"label": label, "nx": nx, "path": path, "wall_s": wall}
+    with open(record, "w") as f:
+        json.dump(row, f)
+    return row
+
+
+def phase_numbers(path):
+    """T_dev/t_c, T_rev/t_c and the developed Z/L of the followed profile (2D: the profile;
+    sliced: the central slice), from the phase attributes."""
+    with netCDF4.Dataset(path) as ds:
+        phases = flume.moving_phases(ds)
+        p = lambda k, name: flume.attribute(ds, f"phase{k}_{name}")
+        times = [p(k, "development_time") / p(k, "t_c") for k in phases] + [math.nan] * 2
+        return {"T_dev_over_tc": times[0], "T_rev_over_tc": times[1],
+                "Z_over_L": p(phases[0], "Z_over_L")}
+
+
+def central_rows(ds):
+    """The rows within diagnostics.central_slice_diameters grain diameters of the centre line
+    (the tracker's central slice); the one profile of a 2D run."""
+    if "y" not in ds.variables:
+        return np.array([0])
+    y = ds["y"][:].astype(float)
+    half = 0.5 * flume.attribute(ds, "param:diagnostics.central_slice_diameters") * \
+        flume.attribute(ds, "param:grains.diameter")
+    rows = np.flatnonzero(np.abs(y - 0.5 * (y[0] + y[-1])) <= half + 1e-12)
+    return rows if rows.size else np.array([int(np.argmin(np.abs(y - 0.5 * (y[0] + y[-1]))))])
 
 
 def final_profile(path):
+    """The final sand thickness of the followed profile against lab x, and the run's counts."""
     with netCDF4.Dataset(path) as ds:
-        x = ds["x"][:].astype(float)
-        e = (ds["h"][-1] - ds["h_floor"][:]).astype(float)
-        steps = int(ds["steps"][-1])
-    return x, e, steps
+        x = ds["x"][:].astype(float) + float(ds["frame_offset"][-1])
+        sand = (ds["h"][-1] - ds["h_floor"][:]).astype(float)
+        if sand.ndim == 2:
+            sand = sand[central_rows(ds)].mean(axis=0)
+        periodic = ds.getncattr("param:grid.boundary").strip('"') == "periodic"
+        counts = {n: int(ds[n][-1]) if n in ds.variables else -1
+                  for n in ("steps", "flux_evaluations")}
+    return x, sand, periodic, counts
 
 
 def profile_error(run, ref):
-    """L2 difference of the final sand thickness, crests superposed, over the reference's L2."""
-    (x, e, _), (xr, er, _) = run, ref
-    length = xr[-1] - xr[0] + (xr[1] - xr[0])
+    """L2 difference of the final profiles, crests superposed, over the reference's L2."""
+    (x, e, periodic, _), (xr, er, _, _) = run, ref
     shift = x[np.argmax(e)] - xr[np.argmax(er)]
-    moved = np.interp((x - shift - xr[0]) % length + xr[0], xr, er, period=length)
+    if periodic:
+        length = xr[-1] - xr[0] + (xr[1] - xr[0])
+        moved = np.interp((x - shift - xr[0]) % length + xr[0], xr, er, period=length)
+    else:
+        moved = np.interp(x - shift, xr, er, left=0.0, right=0.0)
     return float(np.sqrt(np.mean((e - moved) ** 2) / np.mean(moved ** 2)))
 
 
@@ -66,57 +149,12 @@ def relative(a, b):
     return abs(a / b - 1.0) if all(map(math.isfinite, (a, b))) and b else math.nan
 
 
-def run(label, nx, settings, out_dir):
-    name = f"{label.replace(' ', '_')}_nx{nx}"
-    path, wall = flume.run_case("c", nx, out_dir, settings=settings, name=name)
-    row = flume.summarise("c", path, nx)
-    row.update({"label": label, "path": path, "wall_s": wall})
-    return row
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default=os.path.join(ROOT, "out", "accuracy_trade"))
-    ap.add_argument("--nx", default="1024,2048,4096")
-    ap.add_argument("--reference-nx", type=int, default=8192)
-    ap.add_argument("-j", type=int, default=1)
-    args = ap.parse_args(argv)
-    os.makedirs(args.out, exist_ok=True)
-    grid = [(label, int(nx), s) for nx in args.nx.split(",") for label, s in INTEGRATORS.items()]
-    ref = run(REFERENCE[0], args.reference_nx, REFERENCE[1], args.out)
-    with futures.ThreadPoolExecutor(args.j) as pool:
-        rows = list(pool.map(lambda g: run(g[0], g[1], g[2], args.out), grid))
-    ref_profile = final_profile(ref["path"])
-    table = []
-    for r in rows:
-        prof = final_profile(r["path"])
-        table.append({
-            "integrator": r["label"], "nx": r["nx"], "wall_s": round(r["wall_s"], 2),
-            "steps": prof[2],
-            "profile_L2": profile_error(prof, ref_profile),
-            "T_dev_over_tc": r.get("T_dev_over_tc", math.nan),
-            "err_T_dev": relative(r.get("T_dev_over_tc", math.nan), ref["T_dev_over_tc"]),
-            "err_T_rev": relative(r.get("T_rev_over_tc", math.nan), ref["T_rev_over_tc"]),
-            "err_Z_over_L": relative(r.get("Z_over_L", math.nan), ref["Z_over_L"]),
-            "mass_error": r["mass_error"]})
-    keys = list(table[0])
-    with open(os.path.join(args.out, "trade.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, keys)
-        w.writeheader()
-        w.writerows(table)
-    print(f"reference: nx {args.reference_nx}, {' '.join(REFERENCE[1])}: T_dev/t_c "
-          f"{ref['T_dev_over_tc']:.4f}, T_rev/t_c {ref['T_rev_over_tc']:.4f}, Z/L "
-          f"{ref['Z_over_L']:.4f}, wall {ref['wall_s']:.1f} s")
-    print("| integrator | nx | wall (s) | steps | profile L2 | err T_dev/t_c | err T_rev/t_c "
-          "| err Z/L |")
-    print("|---|---|---|---|---|---|---|---|")
-    for t in table:
-        print(f"| {t['integrator']} | {t['nx']} | {t['wall_s']:.1f} | {t['steps']} | "
-              f"{t['profile_L2']:.2e} | {t['err_T_dev']:.2e} | {t['err_T_rev']:.2e} | "
-              f"{t['err_Z_over_L']:.2e} |")
+def pareto_figure(table, scene, presets, path):
     fig, ax = plt.subplots(figsize=(7, 5))
     for label in INTEGRATORS:
         pts = [t for t in table if t["integrator"] == label]
+        if not pts:
+            continue
         ax.loglog([t["wall_s"] for t in pts], [t["profile_L2"] for t in pts], "o-", label=label)
         for t in pts:
             ax.annotate(str(t["nx"]), (t["wall_s"], t["profile_L2"]), fontsize=7)
@@ -128,18 +166,78 @@ def main(argv=None):
     ax.loglog([t["wall_s"] for t in front], [t["profile_L2"] for t in front], "k--", lw=0.8,
               label="Pareto front")
     for t in table:
-        if t["integrator"] == "ssp_rk3 cfl 0.8" and t["nx"] in PRESETS:
+        if t["integrator"] == "ssp_rk3 cfl 0.8" and t["nx"] in presets:
             ax.plot(t["wall_s"], t["profile_L2"], "ks", mfc="none", ms=11)
-            ax.annotate(f'preset "{PRESETS[t["nx"]]}"', (t["wall_s"], t["profile_L2"]),
+            ax.annotate(f'preset "{presets[t["nx"]]}"', (t["wall_s"], t["profile_L2"]),
                         xytext=(6, -12), textcoords="offset points", fontsize=8)
     ax.set_xlabel("wall time (s)")
     ax.set_ylabel("final profile L2 error (relative)")
-    ax.set_title("flume case c, full cycle: error against cost")
+    title = {"flume": "flume case c", "barchan": "barchan, central slice"}[scene]
+    ax.set_title(f"{title}, full cycle: error against cost")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    figure = os.path.join(args.out, "pareto.png")
-    fig.savefig(figure, dpi=110)
-    print(f"table: {os.path.join(args.out, 'trade.csv')}\nfigure: {figure}")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scene", choices=sorted(SCENES), default="flume")
+    ap.add_argument("--out")
+    ap.add_argument("--nx")
+    ap.add_argument("--reference-nx", type=int)
+    ap.add_argument("-j", type=int, default=1)
+    ap.add_argument("--resume", action="store_true")
+    ap.add_argument("--dunes", default=flume.DEFAULT_DUNES)
+    args = ap.parse_args(argv)
+    scene = SCENES[args.scene]
+    out_dir = args.out or os.path.join(ROOT, "out", f"accuracy_trade_{args.scene}")
+    os.makedirs(out_dir, exist_ok=True)
+    resolutions = [int(n) for n in (args.nx or scene["nx"]).split(",")]
+    ref_label, ref_nx, ref_settings = scene["reference"]
+    ref_nx = args.reference_nx or ref_nx
+    grid = [(label, nx, INTEGRATORS[label]) for nx in resolutions
+            for label in scene["finest" if nx == max(resolutions) else "integrators"]]
+    jobs = [(ref_label, ref_nx, ref_settings)] + grid
+    with futures.ThreadPoolExecutor(args.j) as pool:
+        rows = list(pool.map(lambda g: run(args.scene, *g, out_dir, args.dunes, args.resume),
+                             jobs))
+    for r in rows:  # read here, not in the workers: HDF5 reports harmless lookups on threads
+        r.update(phase_numbers(r["path"]))
+    ref, rows = rows[0], rows[1:]
+    ref_profile = final_profile(ref["path"])
+    table = []
+    for r in rows:
+        prof = final_profile(r["path"])
+        table.append({
+            "integrator": r["label"], "nx": r["nx"], "wall_s": round(r["wall_s"], 2),
+            "steps": prof[3]["steps"], "flux_evaluations": prof[3]["flux_evaluations"],
+            "profile_L2": profile_error(prof, ref_profile),
+            "T_dev_over_tc": r["T_dev_over_tc"], "T_rev_over_tc": r["T_rev_over_tc"],
+            "Z_over_L": r["Z_over_L"],
+            "err_T_dev": relative(r["T_dev_over_tc"], ref["T_dev_over_tc"]),
+            "err_T_rev": relative(r["T_rev_over_tc"], ref["T_rev_over_tc"]),
+            "err_Z_over_L": relative(r["Z_over_L"], ref["Z_over_L"])})
+    with open(os.path.join(out_dir, "trade.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, list(table[0]))
+        w.writeheader()
+        w.writerows(table)
+    ref_counts = final_profile(ref["path"])[3]
+    print(f"reference: nx {ref_nx}, {' '.join(ref_settings) or 'scene settings'}: T_dev/t_c "
+          f"{ref['T_dev_over_tc']:.4f}, T_rev/t_c {ref['T_rev_over_tc']:.4f}, Z/L "
+          f"{ref['Z_over_L']:.4f}, steps {ref_counts['steps']}, wall {ref['wall_s']:.1f} s")
+    print("| integrator | nx | wall (s) | steps | flux evals | profile L2 | T_dev/t_c (err) "
+          "| T_rev/t_c (err) | Z/L (err) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for t in table:
+        print(f"| {t['integrator']} | {t['nx']} | {t['wall_s']:.1f} | {t['steps']} | "
+              f"{t['flux_evaluations']} | {t['profile_L2']:.2e} | "
+              f"{t['T_dev_over_tc']:.4f} ({t['err_T_dev']:.1e}) | "
+              f"{t['T_rev_over_tc']:.4f} ({t['err_T_rev']:.1e}) | "
+              f"{t['Z_over_L']:.4f} ({t['err_Z_over_L']:.1e}) |")
+    figure = os.path.join(out_dir, "pareto.png")
+    pareto_figure(table, args.scene, scene["presets"], figure)
+    print(f"table: {os.path.join(out_dir, 'trade.csv')}\nfigure: {figure}")
     return 0
 
 

@@ -114,9 +114,9 @@ void SlicedModel::limit_along_flow(std::span<const double> h, double dt, std::sp
 void SlicedModel::limit_to_cover(std::size_t first, std::size_t rows, double dt,
                                  std::span<double> qx) {
   const std::size_t nx = grid_.nx;
-  for (std::size_t j = first; j < first + rows; ++j)
-    limit_to_sand_cover(qx.subspan(j * (nx + 1), nx + 1), std::span(cover_).subspan(j * nx, nx),
-                        grid_.dx, dt, grid_.periodic());
+  limit_rows_to_sand_cover(qx.subspan(first * (nx + 1), rows * (nx + 1)),
+                           std::span(cover_).subspan(first * nx, rows * nx), nx, grid_.dx, dt,
+                           grid_.periodic());
 }
 
 } // namespace dunes

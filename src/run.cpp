@@ -230,6 +230,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
                    {"frame_offset", st.frame_offset},
                    {"dt", s.last_step().dt},
                    {"steps", static_cast<double>(st.steps)},
+                   {"flux_evaluations", static_cast<double>(st.flux_evaluations)},
                    {"phase", static_cast<double>(s.phase() + 1)},
                    {"t_c", d.t_c},
                    {"t_over_tc", since / d.t_c},

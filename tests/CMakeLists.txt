@@ -55,6 +55,15 @@ endif()
 add_test(NAME docs_parameters
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_parameters.sh $<TARGET_FILE:dunes> ${PROJECT_SOURCE_DIR})
 
+# bench/accuracy_trade.py end to end on tiny grids of case c and of the barchan (about 2 minutes
+# of CPU on both cores; optimised builds only, like the validation subset).
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_test(NAME accuracy_trade
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_trade.sh $<TARGET_FILE:dunes>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(accuracy_trade PROPERTIES PROCESSORS 2 TIMEOUT 600)
+endif()
+
 # The map of a small sweep's index (scripts/plot_sweep.py); about 5 s.
 add_test(NAME plot_sweep
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_sweep.sh $<TARGET_FILE:dunes> ${PROJECT_SOURCE_DIR})

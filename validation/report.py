@@ -430,12 +430,36 @@ def section_ci(all_rows):
     return "\n".join(text)
 
 
-def barchan_paths():
-    return [os.path.join(BARCHAN_DIR, f"{n}.nc") for n in ("barchan_3d", "barchan_2d")]
+BARCHAN_QUANTITIES = [  # (column, phase attribute or None for the sand change)
+    ("T/t_c", None), ("T/T_dev", None), ("T/t_c (horns)", None), ("L_eq (m)", "L_eq"),
+    ("t_c (s)", "t_c"), ("Z/L", "Z_over_L"), ("L_stoss/L", "Lstoss_over_L"),
+    ("horn (m)", "horn_length"), ("never eroded", "static_fraction_never_eroded"),
+    ("overlap", "static_fraction_overlap"), ("sand change", None)]
+
+
+def barchan_path(name):
+    return os.path.join(BARCHAN_DIR, f"{name}.nc")
 
 
 def barchan_done():
-    return all(os.path.exists(p) for p in barchan_paths())
+    return all(os.path.exists(barchan_path(n)) for n in ("barchan_3d", "barchan_2d"))
+
+
+def barchan_phases(path):
+    """Per moving phase of a run: the numbers of BARCHAN_QUANTITIES, and the run's cells."""
+    with netCDF4.Dataset(path) as ds:
+        moving = flume.moving_phases(ds)
+        a = lambda k, n: flume.attribute(ds, f"phase{k}_{n}")
+        cells = "x".join(str(len(ds.dimensions[d])) for d in ("x", "y") if d in ds.dimensions)
+        phases = []
+        for k in moving:
+            values = {"T/t_c": a(k, "development_time") / a(k, "t_c"),
+                      "T/T_dev": a(k, "development_time") / a(moving[0], "development_time"),
+                      "T/t_c (horns)": a(k, "development_time_horns") / a(k, "t_c"),
+                      "sand change": flume.phase_sand_change(ds, k)}
+            values.update({c: a(k, n) for c, n in BARCHAN_QUANTITIES if n})
+            phases.append((k, values))
+    return cells, phases
 
 
 def barchan_figures(path_3d):
@@ -455,39 +479,49 @@ def barchan_figures(path_3d):
             for suffix in ("_planform.png", "_central.png", "_horns.png")]
 
 
+def barchan_convergence():
+    """Each run beside its finer twin (out/barchan/NAME_fine.nc, when run_all made it)."""
+    rows = []
+    for name in ("barchan_3d", "barchan_2d"):
+        if not os.path.exists(barchan_path(name + "_fine")):
+            continue
+        (cells, coarse), (fine_cells, fine) = (barchan_phases(barchan_path(n))
+                                               for n in (name, name + "_fine"))
+        for (k, a), (_, b) in zip(coarse, fine):
+            for column in [c for c, _ in BARCHAN_QUANTITIES if math.isfinite(a[c])]:
+                rows.append([f"{name}, {cells} -> {fine_cells}", k, column, a[column], b[column],
+                             rel(a[column], b[column]) if column != "sand change"
+                             else a[column] - b[column]])
+    if not rows:
+        return ["No finer runs in out/barchan/ (`validation/run_all --barchan` makes them).\n"]
+    return ["Convergence: each run at its scene's cells and on a finer grid, and the relative "
+            "change of every number from the finer to the scene's (of the sand change: the "
+            "difference).\n",
+            table(["run", "phase", "quantity", "scene's cells", "finer", "change"], rows)]
+
+
 def section_barchan():
     text = ["## 8. Barchan (sliced 3D) and its 2D counterpart\n"]
-    paths = barchan_paths()
     if not barchan_done():
         text.append("**Pending.** `validation/run_all --barchan` runs the barchan scene "
-                    "(configs/barchan/aeolian_gaussian_hill.toml, about 25 minutes on one core) "
-                    "and its 2D counterpart (configs/aeolian/gaussian_hill.toml) into "
+                    "(configs/barchan/aeolian_gaussian_hill.toml) and its 2D counterpart "
+                    "(configs/aeolian/gaussian_hill.toml), each also on a finer grid, into "
                     "out/barchan/; this section then tabulates their phases and draws the "
                     "barchan's reversal. No horn-length plateau, central-slice number or barchan "
                     "sand loss is reported until then.\n")
         return "\n".join(text)
     rows = []
-    for p in paths:
-        with netCDF4.Dataset(p) as ds:
-            moving = flume.moving_phases(ds)
-            for k in moving:
-                a = lambda n, k=k: flume.attribute(ds, f"phase{k}_{n}")
-                first = lambda n: flume.attribute(ds, f"phase{moving[0]}_{n}")
-                rows.append([os.path.basename(p), k, a("development_time") / a("t_c"),
-                             a("development_time") / first("development_time"),
-                             a("development_time_horns") / a("t_c"), a("L_eq"), a("t_c"),
-                             a("Z_over_L"), a("Lstoss_over_L"), a("horn_length"),
-                             a("static_fraction_never_eroded"), a("static_fraction_overlap"),
-                             flume.phase_sand_change(ds, k)])
+    for name in ("barchan_3d", "barchan_2d"):
+        cells, phases = barchan_phases(barchan_path(name))
+        rows += [[name, cells, k] + [v[c] for c, _ in BARCHAN_QUANTITIES] for k, v in phases]
     text.append("T/t_c of the followed profile (the 2D dune, or the barchan's central slice) and "
                 "from the horn length; T/T_dev the phase's development time over the first "
                 "phase's; the shape and static fractions at the end of each phase (never "
                 "eroded, overlap: §5); sand change over the phase in the domain (the barchan's "
                 "bed recirculates what its horns shed, so its sand stays in the domain).\n")
-    text.append(table(["run", "phase", "T/t_c", "T/T_dev", "T/t_c (horns)", "L_eq (m)",
-                       "t_c (s)", "Z/L", "L_stoss/L", "horn (m)", "never eroded", "overlap",
-                       "sand change"], rows))
-    for name in barchan_figures(paths[0]):
+    text.append(table(["run", "cells", "phase"] + [c for c, _ in BARCHAN_QUANTITIES], rows))
+    text += barchan_convergence()
+    for name in barchan_figures(barchan_path("barchan_3d")):
         text.append(f"![{name}](figures/{name})\n")
     return "\n".join(text)
 

@@ -1,6 +1,7 @@
 #include "dunes/physics/exner.hpp"
 
 #include <algorithm>
+#include <array>
 
 namespace dunes {
 
@@ -10,36 +11,76 @@ void exner_tendency(std::span<const double> q, double dx, std::span<double> dhdt
     dhdt[i] = -(q[i + 1] - q[i]) * inv_dx;
 }
 
+namespace {
+
+// A hair below the exact bound so that rounding in h + dt dh/dt cannot cross the floor.
+double cover_budget(double dx, double dt) {
+  return (1.0 - 1e-12) * dx / dt;
+}
+
+// One sweep along the flow of `Rows` rows side by side (independent chains, so that the serial
+// dependence of a face on the face before does not stall): face i + 1 may carry at most what
+// face i brings plus the cover of cell i. Returns the number of faces lowered.
+template <std::size_t Rows>
+std::size_t sweep_rows(const std::array<double*, Rows>& q,
+                       const std::array<const double*, Rows>& cover, std::size_t n, double budget) {
+  std::array<double, Rows> before;
+  for (std::size_t r = 0; r < Rows; ++r)
+    before[r] = q[r][0];
+  std::size_t limited = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t r = 0; r < Rows; ++r) {
+      const double cap = before[r] + std::max(0.0, cover[r][i]) * budget;
+      const double wanted = q[r][i + 1];
+      const bool over = wanted > cap;
+      const double face = over ? std::max(0.0, cap) : wanted;
+      q[r][i + 1] = face;
+      before[r] = face;
+      limited += over;
+    }
+  return limited;
+}
+
+// On a ring the wrap face is both the first and the last: it is set to what the sweep left at
+// the end and the row swept again until the two agree (at most once per face).
+std::size_t settle_ring(std::span<double> q, std::span<const double> cover, double budget) {
+  const std::size_t n = cover.size();
+  std::size_t limited = 0;
+  for (std::size_t pass = 0; pass < n && q[0] != q[n]; ++pass) {
+    q[0] = q[n];
+    limited += sweep_rows<1>({q.data()}, {cover.data()}, n, budget);
+  }
+  return limited;
+}
+
+} // namespace
+
 std::size_t limit_to_sand_cover(std::span<double> q, std::span<const double> cover, double dx,
                                 double dt, bool periodic) {
-  const std::size_t n = cover.size();
-  // A hair below the exact bound so that rounding in h + dt dh/dt cannot cross the floor.
-  const double budget = (1.0 - 1e-12) * dx / dt;
-  auto cap = [&](std::size_t i) { return q[i] + std::max(0.0, cover[i]) * budget; };
-  // The first face from i on above its cap. Faces are rarely limited, so the caps are compared
-  // four at a time without a branch per face; nothing before that face changes, so each is
-  // compared with the values the face-by-face sweep would see.
-  auto next_over_cap = [&](std::size_t i) {
-    for (; i + 4 <= n; i += 4) {
-      const bool within = !(q[i + 1] > cap(i)) & !(q[i + 2] > cap(i + 1)) &
-                          !(q[i + 3] > cap(i + 2)) & !(q[i + 4] > cap(i + 3));
-      if (!within)
-        break;
-    }
-    while (i < n && !(q[i + 1] > cap(i)))
-      ++i;
-    return i;
-  };
-  std::size_t limited = 0;
-  for (std::size_t pass = 0; pass <= n; ++pass) {
-    for (std::size_t i = next_over_cap(0); i < n; i = next_over_cap(i + 1)) {
-      q[i + 1] = std::max(0.0, cap(i));
-      ++limited;
-    }
-    if (!periodic || q[0] == q[n])
-      break;
-    q[0] = q[n];
-  }
+  const double budget = cover_budget(dx, dt);
+  std::size_t limited = sweep_rows<1>({q.data()}, {cover.data()}, cover.size(), budget);
+  if (periodic)
+    limited += settle_ring(q, cover, budget);
+  return limited;
+}
+
+std::size_t limit_rows_to_sand_cover(std::span<double> q, std::span<const double> cover,
+                                     std::size_t nx, double dx, double dt, bool periodic) {
+  constexpr std::size_t side_by_side = 4;
+  const std::size_t rows = cover.size() / nx;
+  const double budget = cover_budget(dx, dt);
+  auto faces = [&](std::size_t j) { return q.data() + j * (nx + 1); };
+  auto cells = [&](std::size_t j) { return cover.data() + j * nx; };
+  std::size_t limited = 0, j = 0;
+  for (; j + side_by_side <= rows; j += side_by_side)
+    limited +=
+        sweep_rows<side_by_side>({faces(j), faces(j + 1), faces(j + 2), faces(j + 3)},
+                                 {cells(j), cells(j + 1), cells(j + 2), cells(j + 3)}, nx, budget);
+  for (; j < rows; ++j)
+    limited += sweep_rows<1>({faces(j)}, {cells(j)}, nx, budget);
+  if (periodic)
+    for (j = 0; j < rows; ++j)
+      limited += settle_ring(q.subspan(j * (nx + 1), nx + 1), cover.subspan(j * nx, nx), budget);
   return limited;
 }
 

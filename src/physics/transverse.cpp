@@ -68,29 +68,16 @@ void limit_transverse_outflow(std::span<const double> h, std::span<const double>
                               const TransverseSettings& s, std::span<double> qy,
                               std::span<double> share) {
   const std::size_t ny = h.size() / nx;
-  const double dy = s.dy, inv_dx = 1.0 / dx, inv_dy = 1.0 / dy;
+  const double dy = s.dy;
   for (std::size_t j = 0; j < ny; ++j) {
     const double* cover_top = h.data() + j * nx;
     const double* cover_bottom = floor.data() + j * nx;
     const double* faces_x = qx.data() + j * (nx + 1);
     const double* faces_y = qy.data() + j * nx; // faces j, then j + 1 at nx further
     double* factor = share.data() + j * nx;
-    // Most cells have plenty (or give nothing): decided with products by the reciprocals, which
-    // differ from the quotients by a few ulps, so the test is sure unless both sides agree to
-    // 1e-12 relative. The others, and the cells that do give too much, are settled with the
-    // divisions below, exactly as the formulas read.
+    // Exactly as the formulas read, for every cell at once: a branch-free loop that vectorises
+    // (the quotients of a cell that gives nothing are computed and discarded).
     for (std::size_t i = 0; i < nx; ++i) {
-      const double cover = cover_top[i] - cover_bottom[i];
-      const double inflow = dt * (faces_x[i] - faces_x[i + 1]) * inv_dx;
-      const double out = positive_part(-faces_y[i]) + positive_part(faces_y[i + nx]);
-      const double wanted = out * dt * inv_dy;
-      const double margin = 1e-12 * (std::abs(cover) + std::abs(inflow) + wanted);
-      const bool enough = out == 0.0 || wanted + margin < positive_part(cover + inflow);
-      factor[i] = enough ? 1.0 : -1.0;
-    }
-    for (std::size_t i = 0; i < nx; ++i) {
-      if (factor[i] > 0.0)
-        continue;
       const Outflow o = outflow(cover_top[i] - cover_bottom[i], dt * (faces_x[i] - faces_x[i + 1]),
                                 dx, dt, dy, faces_y[i], faces_y[i + nx]);
       factor[i] = o.wanted > o.budget ? (1.0 - 1e-12) * o.budget * dy / (o.out * dt) : 1.0;

@@ -15,4 +15,9 @@ void exner_tendency(std::span<const double> q, double dx, std::span<double> dhdt
 std::size_t limit_to_sand_cover(std::span<double> q, std::span<const double> cover, double dx,
                                 double dt, bool periodic);
 
+// The same for the rows of a sliced bed (faces nx + 1 per row, cells nx per row), each row
+// limited exactly as limit_to_sand_cover would; rows are swept several at a time.
+std::size_t limit_rows_to_sand_cover(std::span<double> q, std::span<const double> cover,
+                                     std::size_t nx, double dx, double dt, bool periodic);
+
 } // namespace dunes
