@@ -28,16 +28,15 @@ if(DUNES_WERROR)
   list(APPEND DUNES_WARNINGS -Werror)
 endif()
 
-# Version string with the git commit, for `dunes --version` and output metadata.
-execute_process(
-  COMMAND git describe --always --dirty --abbrev=12
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-  OUTPUT_VARIABLE DUNES_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT DUNES_GIT_COMMIT)
-  set(DUNES_GIT_COMMIT "unknown")
-endif()
-configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
+# Version string with the git commit, for `dunes --version` and output metadata: rewritten at
+# every build (cmake/git_version.cmake), since a build tree outlives many commits.
+add_custom_target(dunes_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+          -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp.in
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/version.cpp -DPROJECT_VERSION=${PROJECT_VERSION}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_version.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
+  COMMENT "version.cpp: the commit being built")
 
 add_library(dunes_core
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
@@ -86,6 +85,7 @@ add_library(dunes_core
   src/sweep/index.cpp
   src/sweep/workers.cpp
 )
+add_dependencies(dunes_core dunes_version)
 add_library(dunes::core ALIAS dunes_core)
 target_include_directories(dunes_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

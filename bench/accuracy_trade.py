@@ -11,12 +11,14 @@ against wall time) with the grid.accuracy presets marked.
                    reference 8192 cells at a quarter of the stability limit; grid 1024, 2048,
                    4096 cells (the presets "fast", "balanced", "accurate" on this ring).
   --scene barchan  configs/barchan/aeolian_gaussian_hill.toml (hill -> barchan -> reversed),
-                   the central slice's profile and times; reference 768 x 192 cells; grid
-                   256 x 64, 384 x 96 and 512 x 128 (the scene itself, which is also the "fast"
-                   preset there: presets set nx only).
+                   the central slice's profile and times; reference 1024 x 256 cells (dx/2;
+                   validation/run_all --barchan makes it as out/barchan/barchan_3d_fine.nc,
+                   which --reference-file takes); grid 256 x 64 to 768 x 192, the scene's
+                   512 x 128 among them (the "fast" preset there: presets set nx only).
 
 Usage: /usr/bin/python3 bench/accuracy_trade.py [--scene flume|barchan] [--out DIR]
-       [--nx LIST] [--reference-nx N] [-j 1] [--resume] [--dunes PATH]
+       [--nx LIST] [--reference-nx N] [--reference-file RUN.nc] [-j 1] [--resume]
+       [--dunes PATH]
 The runs are serial by default so that wall times compare; -j 2 halves the time on two idle
 cores at the price of noisier timings. --resume keeps every run already finished in DIR.
 """
@@ -51,19 +53,20 @@ INTEGRATORS = {  # label -> --set overrides
                               "time.relative_tolerance=1e-5", "time.absolute_tolerance=1e-8"],
 }
 BARCHAN_SCENE = os.path.join(ROOT, "configs", "barchan", "aeolian_gaussian_hill.toml")
+ALL = list(INTEGRATORS)
 SCENES = {
-    # reference (label, nx, overrides), default grid, presets by nx, the integrators run below
-    # the finest grid point and at it
+    # reference (label, nx, overrides), default grid, presets by nx, and the integrators run
+    # at a resolution (`at`: where not all of them are)
     "flume": {"reference": ("reference", 8192, ["time.cfl=0.25"]), "nx": "1024,2048,4096",
-              "presets": {1024: "fast", 2048: "balanced", 4096: "accurate"},
-              "integrators": list(INTEGRATORS), "finest": list(INTEGRATORS)},
+              "presets": {1024: "fast", 2048: "balanced", 4096: "accurate"}, "at": {}},
     # Bogacki-Shampine at 1e-5 (and 1e-8 m) is left out: on the barchan its error control
     # takes steps far below the stability limit (32 x 8 cells: not done after 7 minutes,
-    # where the other integrators take 36 s).
-    "barchan": {"reference": ("reference", 768, []), "nx": "256,384,512",
+    # where the other integrators take 36 s). The finer grids run fewer integrators: cost.
+    "barchan": {"reference": ("reference", 1024, []), "nx": "256,384,512,768",
                 "presets": {512: "fast"},
-                "integrators": [i for i in INTEGRATORS if i != "bogacki_shampine 1e-5"],
-                "finest": ["ssp_rk3 cfl 0.8", "bogacki_shampine 1e-3"]},
+                "at": {"all": [i for i in ALL if i != "bogacki_shampine 1e-5"],
+                       512: ["ssp_rk3 cfl 0.8", "bogacki_shampine 1e-3"],
+                       768: ["ssp_rk3 cfl 0.8"]}},
 }
 
 
@@ -186,6 +189,8 @@ def main(argv=None):
     ap.add_argument("--out")
     ap.add_argument("--nx")
     ap.add_argument("--reference-nx", type=int)
+    ap.add_argument("--reference-file", help="an existing run of the scene to use as the "
+                    "reference (at --reference-nx cells) instead of running it")
     ap.add_argument("-j", type=int, default=1)
     ap.add_argument("--resume", action="store_true")
     ap.add_argument("--dunes", default=flume.DEFAULT_DUNES)
@@ -196,12 +201,16 @@ def main(argv=None):
     resolutions = [int(n) for n in (args.nx or scene["nx"]).split(",")]
     ref_label, ref_nx, ref_settings = scene["reference"]
     ref_nx = args.reference_nx or ref_nx
+    at = scene["at"]
     grid = [(label, nx, INTEGRATORS[label]) for nx in resolutions
-            for label in scene["finest" if nx == max(resolutions) else "integrators"]]
-    jobs = [(ref_label, ref_nx, ref_settings)] + grid
+            for label in at.get(nx, at.get("all", ALL))]
+    jobs = grid if args.reference_file else [(ref_label, ref_nx, ref_settings)] + grid
     with futures.ThreadPoolExecutor(args.j) as pool:
         rows = list(pool.map(lambda g: run(args.scene, *g, out_dir, args.dunes, args.resume),
                              jobs))
+    if args.reference_file:  # a run made elsewhere (validation/run_all): its cost is not known
+        rows.insert(0, {"label": ref_label, "nx": ref_nx, "path": args.reference_file,
+                        "wall_s": math.nan})
     for r in rows:  # read here, not in the workers: HDF5 reports harmless lookups on threads
         r.update(phase_numbers(r["path"]))
     ref, rows = rows[0], rows[1:]

@@ -51,6 +51,10 @@ if(DUNES_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
+# The version names the commit being built (cmake/git_version.cmake; < 1 s).
+add_test(NAME version_commit
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/version_commit.sh $<TARGET_FILE:dunes> ${PROJECT_SOURCE_DIR})
+
 # docs/parameters.md against the tables it is generated from (dunes config --markdown; < 1 s).
 add_test(NAME docs_parameters
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_parameters.sh $<TARGET_FILE:dunes> ${PROJECT_SOURCE_DIR})
