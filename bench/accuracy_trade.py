@@ -59,14 +59,15 @@ SCENES = {
     # at a resolution (`at`: where not all of them are)
     "flume": {"reference": ("reference", 8192, ["time.cfl=0.25"]), "nx": "1024,2048,4096",
               "presets": {1024: "fast", 2048: "balanced", 4096: "accurate"}, "at": {}},
-    # Bogacki-Shampine at 1e-5 (and 1e-8 m) is left out: on the barchan its error control
-    # takes steps far below the stability limit (32 x 8 cells: not done after 7 minutes,
-    # where the other integrators take 36 s). The finer grids run fewer integrators: cost.
+    # The adaptive integrators run on the coarsest grid only: there they take 3 to 5 times the
+    # wall time of SSP-RK3 (their error control holds the step below the stability limit), and
+    # Bogacki-Shampine at 1e-5 (and 1e-8 m) had not finished 32 x 8 cells after 7 minutes,
+    # where the others take 36 s.
     "barchan": {"reference": ("reference", 1024, []), "nx": "256,384,512,768",
                 "presets": {512: "fast"},
-                "at": {"all": [i for i in ALL if i != "bogacki_shampine 1e-5"],
-                       512: ["ssp_rk3 cfl 0.8", "bogacki_shampine 1e-3"],
-                       768: ["ssp_rk3 cfl 0.8"]}},
+                "at": {256: [i for i in ALL if i != "bogacki_shampine 1e-5"],
+                       "all": ["ssp_rk3 cfl 0.8", "ssp_rk3 cfl 0.4"],
+                       512: ["ssp_rk3 cfl 0.8"], 768: ["ssp_rk3 cfl 0.8"]}},
 }
 
 

@@ -521,6 +521,12 @@ def section_barchan():
                 "bed recirculates what its horns shed, so its sand stays in the domain).\n")
     text.append(table(["run", "cells", "phase"] + [c for c, _ in BARCHAN_QUANTITIES], rows))
     text += barchan_convergence()
+    sources = []
+    for name in ("barchan_3d", "barchan_3d_fine", "barchan_2d", "barchan_2d_fine"):
+        if os.path.exists(barchan_path(name)):
+            with netCDF4.Dataset(barchan_path(name)) as ds:
+                sources.append(f"{name}: {ds.getncattr('source')}")
+    text.append("Made by: " + "; ".join(sources) + ".\n")
     for name in barchan_figures(barchan_path("barchan_3d")):
         text.append(f"![{name}](figures/{name})\n")
     return "\n".join(text)

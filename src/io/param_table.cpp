@@ -150,8 +150,9 @@ std::vector<ParamSpec> build_table() {
          [](Scene& p) -> double& { return p.model.grid.length; }),
     choice("grid", "accuracy", "custom|fast|balanced|accurate", "custom", "custom",
            "resolution preset instead of grid.nx: the next power of two of cells giving dx <= "
-           "L_sat/2, L_sat/4 or L_sat/8 (flume case c against dx = L_sat/8.6 at a quarter of the "
-           "step: final profile 1.5 %, 0.5 %, reference; T/t_c within 0.6 %, 0.12 %, reference)",
+           "L_sat/2, L_sat/4 or L_sat/8 (flume case c, 1024/2048/4096 cells, against 8192 at a "
+           "quarter of the step: final profile 1.1/1.2/0.7 %, T/t_c within 0.8/0.4/0.3 %, wall "
+           "3/8/32 s; docs/performance.md)",
            "§10", [](Scene& p) -> Accuracy& { return p.model.grid.accuracy; }),
     choice("grid", "boundary", "periodic|open", "periodic", "periodic",
            "periodic ring, or open with upwind influx and free outflow", "§10.2",
