@@ -13,11 +13,6 @@ void exner_tendency(std::span<const double> q, double dx, std::span<double> dhdt
 
 namespace {
 
-// A hair below the exact bound so that rounding in h + dt dh/dt cannot cross the floor.
-double cover_budget(double dx, double dt) {
-  return (1.0 - 1e-12) * dx / dt;
-}
-
 // One sweep along the flow of `Rows` rows side by side (independent chains, so that the serial
 // dependence of a face on the face before does not stall): face i + 1 may carry at most what
 // face i brings plus the cover of cell i. Returns the number of faces lowered.
@@ -57,18 +52,15 @@ std::size_t settle_ring(std::span<double> q, std::span<const double> cover, doub
 
 std::size_t limit_to_sand_cover(std::span<double> q, std::span<const double> cover, double dx,
                                 double dt, bool periodic) {
-  const double budget = cover_budget(dx, dt);
-  std::size_t limited = sweep_rows<1>({q.data()}, {cover.data()}, cover.size(), budget);
-  if (periodic)
-    limited += settle_ring(q, cover, budget);
-  return limited;
+  return limit_rows_to_sand_cover(q, cover, cover.size(), dx, dt, periodic);
 }
 
 std::size_t limit_rows_to_sand_cover(std::span<double> q, std::span<const double> cover,
                                      std::size_t nx, double dx, double dt, bool periodic) {
   constexpr std::size_t side_by_side = 4;
   const std::size_t rows = cover.size() / nx;
-  const double budget = cover_budget(dx, dt);
+  // A hair below the exact bound so that rounding in h + dt dh/dt cannot cross the floor.
+  const double budget = (1.0 - 1e-12) * dx / dt;
   auto faces = [&](std::size_t j) { return q.data() + j * (nx + 1); };
   auto cells = [&](std::size_t j) { return cover.data() + j * nx; };
   std::size_t limited = 0, j = 0;
