@@ -62,12 +62,17 @@ void SlicedModel::fluxes_of_rows(std::size_t first, std::size_t rows, std::span<
   if (full()) {
     // §2.4: both components; the stress magnitude drives transport along the stress vector.
     const auto deflection = std::span(deflection_).subspan(begin, n);
+    // cos of the stress's angle to x waits in q_sat_y until the saturated flux is split below.
+    const auto cos_angle = std::span(q_sat_y_).subspan(begin, n);
     for (std::size_t c = 0; c < n; ++c) {
       const double tx = tau0 * (1.0 + tau[c]), ty = tau0 * deflection[c];
       const bool moving = !in_bubble[c] && tx > 0.0;
-      tau[c] = moving ? std::hypot(tx, ty) : 0.0;
+      // A stress is far from overflow, so the plain norm serves (std::hypot does not vectorise).
+      const double magnitude = std::sqrt(tx * tx + ty * ty);
+      tau[c] = moving ? magnitude : 0.0;
       // sin of the stress's angle to x: bounded where tau_x is small (the lee), where tan is not
-      deflection[c] = moving ? ty / tau[c] : 0.0;
+      deflection[c] = moving ? ty / magnitude : 0.0;
+      cos_angle[c] = moving ? tx / magnitude : 1.0;
     }
   } else {
     total_shear_stress(tau0, in_bubble, tau);
@@ -86,8 +91,9 @@ void SlicedModel::fluxes_of_rows(std::size_t first, std::size_t rows, std::span<
     const auto deflection = std::span(deflection_).subspan(begin, n);
     const auto q_sat_y = std::span(q_sat_y_).subspan(begin, n);
     for (std::size_t c = 0; c < n; ++c) {
+      const double cos_angle = q_sat_y[c];
       q_sat_y[c] = q_sat[c] * deflection[c];
-      q_sat[c] *= std::sqrt(1.0 - deflection[c] * deflection[c]);
+      q_sat[c] *= cos_angle;
     }
     // The y component, relaxed along the flow without the floor's erosion ramp (it never
     // erodes); its value at cells feeds the y-faces.

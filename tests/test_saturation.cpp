@@ -2,6 +2,8 @@
 // sand, where the closure alone would leave any flux up to q_s circulating.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <span>
 #include <vector>
 
 #include "dunes/physics/saturation.hpp"
@@ -38,4 +40,78 @@ TEST(Saturation, AnOpenDomainWithoutSandPassesItsInfluxOn) {
   relax_flux(q_sat, bare, settings, false, 2e-4, q);
   for (double v : q)
     EXPECT_EQ(v, 2e-4); // erosion is off on bare floor, and nothing is deposited below q_s
+}
+
+namespace {
+// The ring's exact answer, independently of relax_flux's Newton closure: the flux leaving the
+// last cell enters the first, swept round the ring until it repeats.
+std::vector<double> ring_by_fixed_point(const std::vector<double>& q_sat,
+                                        const std::vector<double>& cover,
+                                        const SaturationSettings& s) {
+  const double beta = relaxation_weight(s);
+  const std::size_t n = q_sat.size();
+  std::vector<double> q(n + 1, q_sat[n - 1]);
+  for (int round = 0; round < 5000; ++round) {
+    q[0] = q[n];
+    for (std::size_t i = 0; i < n; ++i) {
+      const double faded = cover[i] < s.erosion_ramp ? beta * cover[i] / s.erosion_ramp : beta;
+      const double w = q_sat[i] > q[i] ? faded : beta;
+      q[i + 1] = q[i] + w * (q_sat[i] - q[i]);
+    }
+  }
+  return q;
+}
+
+// A sinusoidal q_s round a ring long against L_sat (gain round it ~0.3, so the closure has work
+// to do), with a band of thin cover where the flux crosses q_s: cells there switch between
+// erosion and deposition as the guessed q[0] moves.
+struct Ring {
+  SaturationSettings settings{0.02, SaturationScheme::exponential, 1e-3};
+  std::vector<double> q_sat, cover;
+  explicit Ring(std::size_t n, double thin_from, double thin_to, double phase = 0.0)
+      : q_sat(n), cover(n, 0.05) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = static_cast<double>(i) / static_cast<double>(n);
+      q_sat[i] = 1e-4 * (1.0 + 0.5 * std::sin(2.0 * 3.141592653589793 * (x + phase)));
+      if (x >= thin_from && x < thin_to)
+        cover[i] = 0.4e-3;
+    }
+  }
+};
+} // namespace
+
+TEST(Saturation, ARingClosesOnItsExactPeriodicFlux) {
+  for (const Ring& ring :
+       {Ring(64, 0.0, 0.0), Ring(64, 0.2, 0.45), Ring(64, 0.0, 1.0), Ring(200, 0.1, 0.6, 0.3)}) {
+    const auto expected = ring_by_fixed_point(ring.q_sat, ring.cover, ring.settings);
+    std::vector<double> q(ring.q_sat.size() + 1, 0.0);
+    relax_flux(ring.q_sat, ring.cover, ring.settings, true, 0.0, q);
+    EXPECT_EQ(q.front(), q.back());
+    for (std::size_t i = 0; i < q.size(); ++i)
+      EXPECT_NEAR(q[i], expected[i], 1e-15 * 1.5e-4) << "face " << i;
+  }
+}
+
+TEST(Saturation, RowsRelaxedTogetherEqualEachRowAlone) {
+  // Five rows: the interleaved sweeps take four, then one; the rows differ in where they switch.
+  const std::size_t nx = 64, rows = 5;
+  std::vector<double> q_sat, cover;
+  for (std::size_t r = 0; r < rows; ++r) {
+    const Ring ring(nx, 0.1 * static_cast<double>(r), 0.2 + 0.15 * static_cast<double>(r),
+                    0.1 * static_cast<double>(r));
+    q_sat.insert(q_sat.end(), ring.q_sat.begin(), ring.q_sat.end());
+    cover.insert(cover.end(), ring.cover.begin(), ring.cover.end());
+  }
+  const SaturationSettings s = Ring(nx, 0, 0).settings;
+  for (const bool periodic : {true, false}) {
+    std::vector<double> together(rows * (nx + 1)), work(relax_flux_work_size(nx));
+    relax_flux_rows(q_sat, cover, nx, s, periodic, 3e-5, together, work);
+    for (std::size_t r = 0; r < rows; ++r) {
+      std::vector<double> alone(nx + 1);
+      relax_flux(std::span(q_sat).subspan(r * nx, nx), std::span(cover).subspan(r * nx, nx), s,
+                 periodic, 3e-5, alone);
+      for (std::size_t i = 0; i <= nx; ++i)
+        ASSERT_EQ(together[r * (nx + 1) + i], alone[i]) << "row " << r << " face " << i;
+    }
+  }
 }
