@@ -1,9 +1,11 @@
 #include "dunes/physics/avalanche.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "dunes/largest.hpp"
 
@@ -36,6 +38,32 @@ double exchange(double& ha, double& hb, double floor_a, double floor_b, double l
 int colour_across_rows(std::size_t j, std::size_t ny) {
   const std::size_t centre = (ny - 1) / 2;
   return ny % 2 == 0 || j < centre ? int(j % 2) : int((j + 1) % 2);
+}
+
+// Sorts distinct keys below 2^key_bits, least significant digit first, through `scratch` (of
+// keys.size()): the queue of a sweep holds tens of thousands of pair indices, where this is a
+// few times faster than a comparison sort, and it gives the same order.
+void radix_sort(std::vector<std::uint32_t>& keys, std::vector<std::uint32_t>& scratch,
+                unsigned key_bits) {
+  constexpr unsigned digit_bits = 11;
+  constexpr std::size_t digits = std::size_t(1) << digit_bits;
+  if (keys.size() < 512) { // counting costs more than it saves
+    std::sort(keys.begin(), keys.end());
+    return;
+  }
+  scratch.resize(keys.size()); // within the capacity reserved for every pair
+  std::array<std::uint32_t, digits> start;
+  for (unsigned shift = 0; shift < key_bits; shift += digit_bits) {
+    start.fill(0);
+    for (std::uint32_t k : keys)
+      ++start[(k >> shift) & (digits - 1)];
+    std::uint32_t sum = 0;
+    for (auto& c : start)
+      sum += std::exchange(c, sum);
+    for (std::uint32_t k : keys)
+      scratch[start[(k >> shift) & (digits - 1)]++] = k;
+    keys.swap(scratch);
+  }
 }
 
 } // namespace
@@ -85,6 +113,9 @@ Avalanches::Avalanches(const BedLayout& l, const AvalancheSettings& s)
   queued_.assign(pairs_.size(), 0);
   active_.reserve(pairs_.size());
   next_.reserve(pairs_.size());
+  sort_scratch_.reserve(pairs_.size());
+  while ((std::size_t(1) << pair_bits_) < pairs_.size())
+    ++pair_bits_;
 }
 
 double Avalanches::steepest(std::span<const double> h) {
@@ -194,7 +225,7 @@ AvalancheReport Avalanches::relax(std::span<double> h, std::span<const double> f
     }
     for (Index k : next_)
       queued_[k] = 0;
-    std::sort(next_.begin(), next_.end());
+    radix_sort(next_, sort_scratch_, pair_bits_);
     active_.swap(next_);
   }
   report.max_slope = steepest(h);
