@@ -12,6 +12,11 @@ option(DUNES_WERROR "Treat compiler warnings as errors" OFF)
 option(DUNES_BUILD_TESTS "Build the test suite" ON)
 option(DUNES_BUILD_BENCH "Build the benchmarks" ON)
 option(DUNES_MPI "Build dunes-mpi, the MPI sweep runner, when Open MPI is found" ON)
+option(DUNES_NATIVE "Compile for this machine's processor (-march=native): faster steps, binaries \
+that may not run on another processor, results that differ from a portable build by round-off" OFF)
+if(DUNES_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 # Every dependency is a Debian package (see scripts/setup).
 find_package(Eigen3 REQUIRED)
