@@ -1,6 +1,7 @@
 // Scenes: parsing, defaults, overrides and the errors a researcher sees for bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
 #include <string>
 
@@ -54,6 +55,46 @@ TEST(Scene, ValuesAndOverridesAreApplied) {
   EXPECT_DOUBLE_EQ(s.params.model.flow.u_star, 0.077);
   EXPECT_EQ(s.params.initial.shape, InitialShape::gaussian);
   EXPECT_EQ(s.params.model.grid.boundary, Boundary::open);
+}
+
+namespace {
+const std::string two_phases = "[[flow.phase]]\ndirection = 1\nsteady = true\nmax_duration = 80.0\n"
+                               "[[flow.phase]]\ndirection = -1\nduration = 5.0\n";
+} // namespace
+
+TEST(Scene, PhaseKeysAreOverriddenByTheirNumber) {
+  // Named as `dunes check` prints them, from 1.
+  const Scene s = parse_scene(two_phases, "p.toml",
+                              {"flow.phase[1].max_duration=50", "flow.phase[2].u_star=0.09",
+                               "flow.phase[2].duration=3", "flow.phase[1].steady=true"});
+  ASSERT_EQ(s.params.schedule.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.params.schedule[0].max_duration, 50.0);
+  EXPECT_EQ(s.params.schedule[0].end, PhaseEnd::steady);
+  EXPECT_DOUBLE_EQ(s.params.schedule[0].u_star, s.params.model.flow.u_star); // not overridden
+  EXPECT_DOUBLE_EQ(s.params.schedule[1].u_star, 0.09);
+  EXPECT_DOUBLE_EQ(s.params.schedule[1].duration, 3.0);
+  EXPECT_EQ(s.params.schedule[1].direction, -1);
+  const auto& keys = s.explicit_keys;
+  EXPECT_NE(std::find(keys.begin(), keys.end(), "flow.phase[2].u_star"), keys.end());
+}
+
+TEST(SceneErrors, PhaseOverridesNameThePhasesThereAreAndTheAllowedValues) {
+  EXPECT_MENTIONS(error_of(two_phases, {"flow.phase[3].u_star=0.1"}),
+                  "--set flow.phase[3].u_star=0.1: the scene has 2 phases: K must be in [1, 2]");
+  EXPECT_MENTIONS(error_of(two_phases, {"flow.phase[0].u_star=0.1"}), "K must be in [1, 2]");
+  EXPECT_MENTIONS(error_of("", {"flow.phase[1].u_star=0.1"}), "no [[flow.phase]] schedule");
+  EXPECT_MENTIONS(error_of(two_phases, {"flow.phase[1].duration=3"}),
+                  "flow.phase[1] ends by steady; --set changes the value of a phase's end");
+  EXPECT_MENTIONS(error_of(two_phases, {"flow.phase[1].steady=false"}), "ends by steady");
+  EXPECT_MENTIONS(error_of(two_phases, {"flow.phase[2].max_duration=9"}),
+                  "max_duration only guards a phase with steady = true");
+  EXPECT_MENTIONS(error_of(two_phases, {"flow.phase[2].u_star=20"}),
+                  "[flow.phase] u_star = 20: out of range; allowed: a finite number in [-1, 10]");
+  EXPECT_MENTIONS(error_of(two_phases, {"flow.phase[2].speed=1"}), "unknown key 'speed'");
+  for (const char* malformed : {"flow.phase[x].u_star=1", "flow.phase[2]u_star=1",
+                                "flow.phase[2].u_star", "flow.phase[].u_star=1"})
+    EXPECT_MENTIONS(error_of(two_phases, {malformed}), "expected flow.phase[K].key=value");
+  EXPECT_MENTIONS(error_of(two_phases, {"flow.phase=1"}), "set as flow.phase[K].key=value");
 }
 
 TEST(Scene, EffectiveParametersListEveryKey) {

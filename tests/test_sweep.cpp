@@ -40,6 +40,16 @@ std::string refusal(const fs::path& dir, const std::string& text) {
   return "(accepted)";
 }
 
+// Why check_members refuses the members of `spec` ("(accepted)" if it does not).
+std::string member_refusal(const Spec& spec) {
+  try {
+    check_members(spec, expand(spec));
+  } catch (const dunes::SceneError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
 using dunes::test::run_cli;
 
 std::string read(const fs::path& p) {
@@ -103,6 +113,35 @@ values = [0.01]
 )")
                 .find("equal length"),
             std::string::npos);
+}
+
+TEST(SweepFile, PhaseKeysAreSweptByTheirNumber) {
+  const auto dir = scratch("phase");
+  const Spec spec = parsed(dir, R"(scene = "tiny.toml"
+[[axis]]
+key = "flow.phase[2].u_star"
+values = [0.08, 0.12]
+)");
+  const auto members = expand(spec);
+  ASSERT_EQ(members.size(), 2u);
+  EXPECT_EQ(members[1].overrides, (std::vector<std::string>{"flow.phase[2].u_star=0.12"}));
+  check_members(spec, members); // both are valid scenes
+  const std::string file = (dir / "sweep.toml").string();
+  const std::string range = refusal(dir, R"(scene = "tiny.toml"
+[[axis]]
+key = "flow.phase[2].u_star"
+values = [0.1, 50.0]
+)");
+  EXPECT_NE(range.find(file + ":4:16: [flow.phase] u_star = 50.0: out of range"), std::string::npos)
+      << range;
+  const Spec missing = parsed(dir, R"(scene = "tiny.toml"
+[[axis]]
+key = "flow.phase[3].u_star"
+values = [0.1]
+)");
+  const std::string m = member_refusal(missing);
+  EXPECT_NE(m.find("member 0 (flow.phase[3].u_star = 0.1)"), std::string::npos) << m;
+  EXPECT_NE(m.find("the scene has 2 phases: K must be in [1, 2]"), std::string::npos) << m;
 }
 
 TEST(SweepFile, RangesLinearLogAndIntegers) {
@@ -176,14 +215,9 @@ TEST(SweepFile, ContradictoryMembersAreRefusedBeforeAnyRun) {
 key = "initial.mass"
 values = [0.0, 1.0]
 )");
-  try {
-    check_members(spec, expand(spec));
-    FAIL() << "accepted";
-  } catch (const dunes::SceneError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("member 1 (initial.mass = 1.0)"), std::string::npos) << m;
-    EXPECT_NE(m.find("exactly one of initial.height and initial.length"), std::string::npos) << m;
-  }
+  const std::string m = member_refusal(spec);
+  EXPECT_NE(m.find("member 1 (initial.mass = 1.0)"), std::string::npos) << m;
+  EXPECT_NE(m.find("exactly one of initial.height and initial.length"), std::string::npos) << m;
 }
 
 TEST(SweepFile, ShardsCoverEveryMemberOnce) {

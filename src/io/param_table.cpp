@@ -526,6 +526,23 @@ const ParamSpec* find_parameter(std::string_view section, std::string_view key) 
   return nullptr;
 }
 
+const ParamSpec* find_named_parameter(std::string_view name) {
+  constexpr std::string_view phase = "flow.phase[";
+  if (name.starts_with(phase)) {
+    const auto close = name.find("].", phase.size());
+    const auto digits = name.substr(phase.size(), close - phase.size());
+    if (close == std::string_view::npos || digits.empty() ||
+        digits.find_first_not_of("0123456789") != std::string_view::npos)
+      return nullptr;
+    return find_parameter("flow.phase", name.substr(close + 2));
+  }
+  const auto dot = name.find('.');
+  if (dot == std::string_view::npos)
+    return nullptr;
+  const ParamSpec* spec = find_parameter(name.substr(0, dot), name.substr(dot + 1));
+  return spec && !is_phase_key(*spec) ? spec : nullptr;
+}
+
 bool is_section(std::string_view section) {
   for (const auto& p : parameter_table())
     if (p.section == section)

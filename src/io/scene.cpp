@@ -1,10 +1,13 @@
 #include "dunes/io/scene.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <string>
 
 #include <toml++/toml.h>
 
@@ -364,6 +367,50 @@ void apply_accuracy(ModelParams& m, const Checker& checker) {
   m.grid.nx = nx;
 }
 
+// --set flow.phase[K].key=value: a key of the scene's phase K (from 1, as `dunes check` names
+// it). A phase keeps the end it was given; the override may change that end's value, not its kind.
+template <class ValueOf>
+void set_phase_key(Scene& scene, Checker& checker, const std::string& item, const Where& w,
+                   const ValueOf& value_of) {
+  const std::size_t close = item.find(']'), eq = item.find('=');
+  const std::string digits = item.substr(11, close == std::string::npos ? 0 : close - 11);
+  if (close == std::string::npos || eq == std::string::npos || eq < close ||
+      item.compare(close, 2, "].") != 0 || digits.empty() || digits.size() > 6 ||
+      !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    fail(w, "expected flow.phase[K].key=value, K from 1");
+  auto& schedule = scene.params.schedule;
+  const std::size_t k = std::stoul(digits);
+  if (schedule.empty())
+    fail(w, "the scene has no [[flow.phase]] schedule, so there is no flow.phase[" + digits + "]");
+  if (k < 1 || k > schedule.size())
+    fail(w, "the scene has " + std::to_string(schedule.size()) + " phases: K must be in [1, " +
+                std::to_string(schedule.size()) + "]");
+  const std::string key = item.substr(close + 2, eq - close - 2);
+  const ParamSpec& spec = lookup("flow.phase", key, w);
+  const Value v = value_of(spec, item.substr(eq + 1), w);
+  FlowPhaseParams& phase = schedule[k - 1];
+  static const std::array<std::pair<const char*, PhaseEnd>, 4> ends{
+      {{"duration", PhaseEnd::duration},
+       {"end_time", PhaseEnd::end_time},
+       {"duration_tc", PhaseEnd::duration_tc},
+       {"steady", PhaseEnd::steady}}};
+  for (const auto& [name, end] : ends)
+    if (key == name && (phase.end != end || (key == "steady" && !std::get<bool>(v)))) {
+      const auto has = std::find_if(ends.begin(), ends.end(),
+                                    [&](const auto& e) { return e.second == phase.end; });
+      fail(w, "flow.phase[" + digits + "] ends by " + has->first + "; --set changes the value " +
+                  "of a phase's end, not which end it has (edit the scene for that)");
+    }
+  if (key == "max_duration" && phase.end != PhaseEnd::steady)
+    fail(w, "max_duration only guards a phase with steady = true");
+  SceneParams one; // the phase alone, so the table's accessor sets it as the last one
+  one.schedule = {phase};
+  spec.set(one, v);
+  phase = one.schedule.front();
+  scene.explicit_keys.push_back(phase_key(k - 1, key));
+  checker.locations.emplace_back(phase_key(k - 1, key), w);
+}
+
 Scene parse_in(const std::string& text, const std::string& source,
                const std::vector<std::string>& overrides, const std::filesystem::path& scene_dir) {
   toml::table table;
@@ -465,16 +512,8 @@ Scene parse_in(const std::string& text, const std::string& source,
     }
   }
 
-  for (const auto& item : overrides) {
-    const Where w{"--set " + item};
-    const auto eq = item.find('=');
-    const auto dot = item.find('.');
-    if (eq == std::string::npos || dot == std::string::npos || dot > eq)
-      fail(w, "expected section.key=value");
-    const std::string section = item.substr(0, dot);
-    const std::string key = item.substr(dot + 1, eq - dot - 1);
-    const std::string raw = item.substr(eq + 1);
-    const ParamSpec& spec = lookup(section, key, w);
+  // The value of an override, checked as the key's value in a file would be.
+  auto override_value = [](const ParamSpec& spec, const std::string& raw, const Where& w) {
     toml::table parsed;
     try {
       parsed = toml::parse("v = " + raw);
@@ -485,9 +524,26 @@ Scene parse_in(const std::string& text, const std::string& source,
     if (spec.kind == Kind::text || spec.kind == Kind::choice)
       if (!parsed["v"].is_string())
         parsed = toml::table{{"v", raw}};
+    return convert(spec, *parsed.get("v"), w);
+  };
+  for (const auto& item : overrides) {
+    const Where w{"--set " + item};
+    const auto eq = item.find('=');
+    if (item.starts_with("flow.phase[")) {
+      set_phase_key(scene, checker, item, w, override_value);
+      continue;
+    }
+    const auto dot = item.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+      fail(w, "expected section.key=value (or flow.phase[K].key=value)");
+    const std::string section = item.substr(0, dot);
+    const std::string key = item.substr(dot + 1, eq - dot - 1);
+    if (section == "flow" && key == "phase")
+      fail(w, "a phase's key is set as flow.phase[K].key=value, K from 1");
+    const ParamSpec& spec = lookup(section, key, w);
     if (spec.name() == "flow.fluid")
       fail(w, "the fluid must be set in the scene file, where it selects the defaults");
-    assign(spec, convert(spec, *parsed.get("v"), w), w);
+    assign(spec, override_value(spec, item.substr(eq + 1), w), w);
   }
 
   // With a mass (volume) the size not given follows from it (initial.cpp); its default must not

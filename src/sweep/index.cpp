@@ -48,8 +48,7 @@ std::vector<std::pair<std::string, bool>> swept_keys(const Spec& spec) {
 }
 
 const ParamSpec& parameter(const std::string& name) {
-  const auto dot = name.find('.');
-  return *find_parameter(name.substr(0, dot), name.substr(dot + 1)); // checked when parsed
+  return *find_named_parameter(name); // checked when parsed
 }
 
 void write_csv(const std::string& path, const Spec& spec, const std::vector<Member>& members,

@@ -26,15 +26,16 @@ std::string at(const std::string& path, const toml::node& node) {
 const char* top_keys = "scene, output_dir, combine, set, [[axis]]";
 const char* axis_keys = "key or keys, then values or start/stop/count (and spacing)";
 
-// The table entry of a swept key; phase keys and the fluid cannot be swept.
+// The table entry of a swept key (section.key, or flow.phase[K].key); the fluid cannot be swept.
 const ParamSpec& swept_parameter(const std::string& name, const std::string& where) {
-  const auto dot = name.find('.');
-  const std::string section = dot == std::string::npos ? "" : name.substr(0, dot);
-  const std::string key = dot == std::string::npos ? name : name.substr(dot + 1);
-  const ParamSpec* spec = dot == std::string::npos ? nullptr : find_parameter(section, key);
-  if (!spec || is_phase_key(*spec)) {
+  const ParamSpec* spec = find_named_parameter(name);
+  if (!spec) {
+    const auto dot = name.find('.');
+    const std::string section = dot == std::string::npos ? "" : name.substr(0, dot);
+    const std::string key = dot == std::string::npos ? name : name.substr(dot + 1);
     const auto hint = suggest_key(section, key);
-    fail(where, "unknown key '" + name + "'; expected section.key of the parameter table" +
+    fail(where, "unknown key '" + name +
+                    "'; expected section.key of the parameter table, or flow.phase[K].key" +
                     (hint ? " (did you mean '" + section + "." + *hint + "'?)" : ""));
   }
   if (spec->name() == "flow.fluid")

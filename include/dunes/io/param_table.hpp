@@ -45,6 +45,9 @@ struct ParamSpec {
 
 std::span<const ParamSpec> parameter_table();
 const ParamSpec* find_parameter(std::string_view section, std::string_view key);
+// By full name: "section.key", or "flow.phase[K].key" for a key of the schedule's phase K (K
+// digits; whether the scene has that phase is the scene's check).
+const ParamSpec* find_named_parameter(std::string_view name);
 bool is_section(std::string_view section);
 
 // The closest known name to a misspelt one (edit distance), or nothing if none is close.
