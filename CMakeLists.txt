@@ -15,7 +15,10 @@ option(DUNES_MPI "Build dunes-mpi, the MPI sweep runner, when Open MPI is found"
 option(DUNES_NATIVE "Compile for this machine's processor (-march=native): faster steps, binaries \
 that may not run on another processor, results that differ from a portable build by round-off" OFF)
 if(DUNES_NATIVE)
-  add_compile_options(-march=native)
+  # No contraction into fused multiply-adds: they would round a row swept alone differently from
+  # the same row swept beside others, and the model relies on those being equal (a reversed run
+  # mirrors a forward one, a uniform sliced bed equals its profile).
+  add_compile_options(-march=native -ffp-contract=off)
 endif()
 
 # Every dependency is a Debian package (see scripts/setup).
