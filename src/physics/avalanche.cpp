@@ -40,9 +40,10 @@ int colour_across_rows(std::size_t j, std::size_t ny) {
   return ny % 2 == 0 || j < centre ? int(j % 2) : int((j + 1) % 2);
 }
 
-// Sorts distinct keys below 2^key_bits, least significant digit first, through `scratch` (of
-// keys.size()): the queue of a sweep holds tens of thousands of pair indices, where this is a
-// few times faster than a comparison sort, and it gives the same order.
+// Sorts distinct keys below 2^key_bits, least significant digit first, through `scratch` (whose
+// contents are lost; the two vectors may trade their storage): the queue of a sweep holds tens of
+// thousands of pair indices, where this is a few times faster than a comparison sort, and it gives
+// the same order.
 void radix_sort(std::vector<std::uint32_t>& keys, std::vector<std::uint32_t>& scratch,
                 unsigned key_bits) {
   constexpr unsigned digit_bits = 11;
@@ -113,7 +114,6 @@ Avalanches::Avalanches(const BedLayout& l, const AvalancheSettings& s)
   queued_.assign(pairs_.size(), 0);
   active_.reserve(pairs_.size());
   next_.reserve(pairs_.size());
-  sort_scratch_.reserve(pairs_.size());
   while ((std::size_t(1) << pair_bits_) < pairs_.size())
     ++pair_bits_;
 }
@@ -225,7 +225,7 @@ AvalancheReport Avalanches::relax(std::span<double> h, std::span<const double> f
     }
     for (Index k : next_)
       queued_[k] = 0;
-    radix_sort(next_, sort_scratch_, pair_bits_);
+    radix_sort(next_, active_, pair_bits_); // this sweep's list is spent: the sort's scratch
     active_.swap(next_);
   }
   report.max_slope = steepest(h);

@@ -69,7 +69,7 @@ private:
   // Pairs that share a cell, by cell: those of cell c are touching_[touching_start_[c] ..
   // touching_start_[c + 1]).
   std::vector<Index> touching_start_, touching_;
-  std::vector<Index> active_, next_, sort_scratch_;
+  std::vector<Index> active_, next_;
   unsigned pair_bits_ = 0; // pair indices are below 2^pair_bits_
   std::vector<unsigned char> queued_;
 };
