@@ -134,6 +134,12 @@ values = [0.1, 50.0]
 )");
   EXPECT_NE(range.find(file + ":4:16: [flow.phase] u_star = 50.0: out of range"), std::string::npos)
       << range;
+  const std::string misspelt = refusal(dir, R"(scene = "tiny.toml"
+[[axis]]
+key = "flow.phase[2].u_stra"
+values = [0.1]
+)");
+  EXPECT_NE(misspelt.find("did you mean 'flow.phase[2].u_star'"), std::string::npos) << misspelt;
   const Spec missing = parsed(dir, R"(scene = "tiny.toml"
 [[axis]]
 key = "flow.phase[3].u_star"

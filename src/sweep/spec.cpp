@@ -30,13 +30,15 @@ const char* axis_keys = "key or keys, then values or start/stop/count (and spaci
 const ParamSpec& swept_parameter(const std::string& name, const std::string& where) {
   const ParamSpec* spec = find_named_parameter(name);
   if (!spec) {
-    const auto dot = name.find('.');
-    const std::string section = dot == std::string::npos ? "" : name.substr(0, dot);
+    // A phase's key is looked for among the phase keys, and suggested with its phase's number.
+    const auto close = name.starts_with("flow.phase[") ? name.find("].") : std::string::npos;
+    const auto dot = close != std::string::npos ? close + 1 : name.find('.');
+    const std::string prefix = dot == std::string::npos ? "" : name.substr(0, dot);
     const std::string key = dot == std::string::npos ? name : name.substr(dot + 1);
-    const auto hint = suggest_key(section, key);
+    const auto hint = suggest_key(close != std::string::npos ? "flow.phase" : prefix, key);
     fail(where, "unknown key '" + name +
                     "'; expected section.key of the parameter table, or flow.phase[K].key" +
-                    (hint ? " (did you mean '" + section + "." + *hint + "'?)" : ""));
+                    (hint ? " (did you mean '" + prefix + "." + *hint + "'?)" : ""));
   }
   if (spec->name() == "flow.fluid")
     fail(where, "flow.fluid cannot be swept: it selects the defaults of the base scene");
