@@ -496,7 +496,7 @@ std::string ParamSpec::allowed() const {
   case Kind::real: {
     std::string out = "a finite number in ";
     out += range.describe();
-    if (!units.empty()) {
+    if (!units.empty() && units != "1") { // "1": dimensionless, nothing to say
       out += ' ';
       out += units;
     }
