@@ -526,15 +526,27 @@ const ParamSpec* find_parameter(std::string_view section, std::string_view key) 
   return nullptr;
 }
 
+std::optional<PhaseKeyName> phase_key_name(std::string_view name) {
+  constexpr std::string_view prefix = "flow.phase[";
+  if (!name.starts_with(prefix))
+    return std::nullopt;
+  const auto close = name.find("].", prefix.size());
+  if (close == std::string_view::npos)
+    return std::nullopt;
+  const auto digits = name.substr(prefix.size(), close - prefix.size());
+  if (digits.empty() || digits.size() > 6 ||
+      digits.find_first_not_of("0123456789") != std::string_view::npos)
+    return std::nullopt;
+  std::size_t phase = 0;
+  for (char c : digits)
+    phase = 10 * phase + static_cast<std::size_t>(c - '0');
+  return PhaseKeyName{phase, name.substr(close + 2)};
+}
+
 const ParamSpec* find_named_parameter(std::string_view name) {
-  constexpr std::string_view phase = "flow.phase[";
-  if (name.starts_with(phase)) {
-    const auto close = name.find("].", phase.size());
-    const auto digits = name.substr(phase.size(), close - phase.size());
-    if (close == std::string_view::npos || digits.empty() ||
-        digits.find_first_not_of("0123456789") != std::string_view::npos)
-      return nullptr;
-    return find_parameter("flow.phase", name.substr(close + 2));
+  if (name.starts_with("flow.phase[")) {
+    const auto parts = phase_key_name(name);
+    return parts ? find_parameter("flow.phase", parts->key) : nullptr;
   }
   const auto dot = name.find('.');
   if (dot == std::string_view::npos)

@@ -372,20 +372,19 @@ void apply_accuracy(ModelParams& m, const Checker& checker) {
 template <class ValueOf>
 void set_phase_key(Scene& scene, Checker& checker, const std::string& item, const Where& w,
                    const ValueOf& value_of) {
-  const std::size_t close = item.find(']'), eq = item.find('=');
-  const std::string digits = item.substr(11, close == std::string::npos ? 0 : close - 11);
-  if (close == std::string::npos || eq == std::string::npos || eq < close ||
-      item.compare(close, 2, "].") != 0 || digits.empty() || digits.size() > 6 ||
-      !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+  const std::size_t eq = item.find('=');
+  const std::string full_name = item.substr(0, eq); // the parts below point into it
+  const auto parts = eq == std::string::npos ? std::nullopt : phase_key_name(full_name);
+  if (!parts)
     fail(w, "expected flow.phase[K].key=value, K from 1");
   auto& schedule = scene.params.schedule;
-  const std::size_t k = std::stoul(digits);
+  const std::size_t k = parts->phase;
+  const std::string digits = std::to_string(k), key(parts->key);
   if (schedule.empty())
     fail(w, "the scene has no [[flow.phase]] schedule, so there is no flow.phase[" + digits + "]");
   if (k < 1 || k > schedule.size())
     fail(w, "the scene has " + std::to_string(schedule.size()) + " phases: K must be in [1, " +
                 std::to_string(schedule.size()) + "]");
-  const std::string key = item.substr(close + 2, eq - close - 2);
   const ParamSpec& spec = lookup("flow.phase", key, w);
   const Value v = value_of(spec, item.substr(eq + 1), w);
   FlowPhaseParams& phase = schedule[k - 1];

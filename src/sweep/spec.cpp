@@ -31,11 +31,11 @@ const ParamSpec& swept_parameter(const std::string& name, const std::string& whe
   const ParamSpec* spec = find_named_parameter(name);
   if (!spec) {
     // A phase's key is looked for among the phase keys, and suggested with its phase's number.
-    const auto close = name.starts_with("flow.phase[") ? name.find("].") : std::string::npos;
-    const auto dot = close != std::string::npos ? close + 1 : name.find('.');
+    const auto phase = phase_key_name(name);
+    const auto dot = phase ? name.size() - phase->key.size() - 1 : name.find('.');
     const std::string prefix = dot == std::string::npos ? "" : name.substr(0, dot);
     const std::string key = dot == std::string::npos ? name : name.substr(dot + 1);
-    const auto hint = suggest_key(close != std::string::npos ? "flow.phase" : prefix, key);
+    const auto hint = suggest_key(phase ? "flow.phase" : prefix, key);
     fail(where, "unknown key '" + name +
                     "'; expected section.key of the parameter table, or flow.phase[K].key" +
                     (hint ? " (did you mean '" + prefix + "." + *hint + "'?)" : ""));

@@ -48,6 +48,13 @@ const ParamSpec* find_parameter(std::string_view section, std::string_view key);
 // By full name: "section.key", or "flow.phase[K].key" for a key of the schedule's phase K (K
 // digits; whether the scene has that phase is the scene's check).
 const ParamSpec* find_named_parameter(std::string_view name);
+// The parts of a phase key's full name "flow.phase[K].key" (K from 1, at most six digits), or
+// nothing if `name` is not of that form.
+struct PhaseKeyName {
+  std::size_t phase;
+  std::string_view key;
+};
+std::optional<PhaseKeyName> phase_key_name(std::string_view name);
 bool is_section(std::string_view section);
 
 // The closest known name to a misspelt one (edit distance), or nothing if none is close.
