@@ -239,11 +239,14 @@ TEST(Cli, SigkillLeavesEveryFlushedRecordReadable) {
   const fs::path scene = write_scene("killed.toml", long_run);
   const fs::path out = scratch() / "killed.nc";
   fs::remove(out);
-  const pid_t pid =
-      start_run(scene.string() + " -q --overwrite -o " + out.string(), scratch() / "killed.log");
-  ASSERT_TRUE(wait_for_records(out, 4));
+  const fs::path log = scratch() / "killed.log";
+  const pid_t pid = start_run(scene.string() + " -q --overwrite -o " + out.string(), log);
+  const bool seen = wait_for_records(out, 4);
   kill(pid, SIGKILL);
-  EXPECT_EQ(exit_status(pid), 128 + SIGKILL);
+  const int status = exit_status(pid);
+  // What the run said, should it have ended before the kill or never written four records.
+  ASSERT_TRUE(seen) << "status " << status << ", log:\n" << dunes::test::read_file(log);
+  EXPECT_EQ(status, 128 + SIGKILL) << dunes::test::read_file(log);
   // A valid file whose records (at least those seen before the kill) are whole and finite.
   const dunes::nc::File f(out.string(), dunes::nc::Mode::read);
   const std::size_t records = f.dimension_length("time");
