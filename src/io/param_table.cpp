@@ -544,10 +544,8 @@ std::optional<PhaseKeyName> phase_key_name(std::string_view name) {
 }
 
 const ParamSpec* find_named_parameter(std::string_view name) {
-  if (name.starts_with("flow.phase[")) {
-    const auto parts = phase_key_name(name);
-    return parts ? find_parameter("flow.phase", parts->key) : nullptr;
-  }
+  if (const auto parts = phase_key_name(name))
+    return find_parameter("flow.phase", parts->key);
   const auto dot = name.find('.');
   if (dot == std::string_view::npos)
     return nullptr;

@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include <toml++/toml.h>
 
@@ -367,6 +369,21 @@ void apply_accuracy(ModelParams& m, const Checker& checker) {
   m.grid.nx = nx;
 }
 
+// The keys that end a phase, each with the end it gives (steady only when set to true).
+constexpr std::array<std::pair<std::string_view, PhaseEnd>, 4> phase_ends{
+    {{"duration", PhaseEnd::duration},
+     {"end_time", PhaseEnd::end_time},
+     {"duration_tc", PhaseEnd::duration_tc},
+     {"steady", PhaseEnd::steady}}};
+
+// The end a phase key gives with value v, or nothing if the key does not end a phase.
+std::optional<PhaseEnd> end_given(std::string_view key, const Value& v) {
+  for (const auto& [name, end] : phase_ends)
+    if (key == name)
+      return end == PhaseEnd::steady && !std::get<bool>(v) ? std::nullopt : std::optional(end);
+  return std::nullopt;
+}
+
 // --set flow.phase[K].key=value: a key of the scene's phase K (from 1, as `dunes check` names
 // it). A phase keeps the end it was given; the override may change that end's value, not its kind.
 template <class ValueOf>
@@ -388,18 +405,15 @@ void set_phase_key(Scene& scene, Checker& checker, const std::string& item, cons
   const ParamSpec& spec = lookup("flow.phase", key, w);
   const Value v = value_of(spec, item.substr(eq + 1), w);
   FlowPhaseParams& phase = schedule[k - 1];
-  static const std::array<std::pair<const char*, PhaseEnd>, 4> ends{
-      {{"duration", PhaseEnd::duration},
-       {"end_time", PhaseEnd::end_time},
-       {"duration_tc", PhaseEnd::duration_tc},
-       {"steady", PhaseEnd::steady}}};
-  for (const auto& [name, end] : ends)
-    if (key == name && (phase.end != end || (key == "steady" && !std::get<bool>(v)))) {
-      const auto has = std::find_if(ends.begin(), ends.end(),
-                                    [&](const auto& e) { return e.second == phase.end; });
-      fail(w, "flow.phase[" + digits + "] ends by " + has->first + "; --set changes the value " +
-                  "of a phase's end, not which end it has (edit the scene for that)");
-    }
+  const bool ending_key = std::any_of(phase_ends.begin(), phase_ends.end(),
+                                      [&](const auto& e) { return key == e.first; });
+  if (ending_key && end_given(key, v) != phase.end) {
+    const auto has = std::find_if(phase_ends.begin(), phase_ends.end(),
+                                  [&](const auto& e) { return e.second == phase.end; });
+    fail(w, "flow.phase[" + digits + "] ends by " + std::string(has->first) +
+                "; --set changes the value of a phase's end, not which end it has (edit the " +
+                "scene for that)");
+  }
   if (key == "max_duration" && phase.end != PhaseEnd::steady)
     fail(w, "max_duration only guards a phase with steady = true");
   SceneParams one; // the phase alone, so the table's accessor sets it as the last one
@@ -464,15 +478,11 @@ Scene parse_in(const std::string& text, const std::string& source,
         auto& p = scene.params.schedule.back();
         const std::string k(key.str());
         checker.locations.emplace_back(phase_key(index, k), kw);
-        if (k == "duration" || k == "end_time" || k == "duration_tc" ||
-            (k == "steady" && std::get<bool>(v))) {
+        if (const auto end = end_given(k, v)) {
           if (!ends.empty())
             fail(kw, label + ": give exactly one end, not both " + ends + " and " + k);
           ends = k;
-          p.end = k == "duration"      ? PhaseEnd::duration
-                  : k == "end_time"    ? PhaseEnd::end_time
-                  : k == "duration_tc" ? PhaseEnd::duration_tc
-                                       : PhaseEnd::steady;
+          p.end = *end;
         }
       }
       const auto& p = scene.params.schedule.back();
