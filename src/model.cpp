@@ -210,10 +210,14 @@ void SlicedModel::limit_fluxes(std::span<const double> h, double dt, std::span<d
 
 void SlicedModel::tendency(std::span<const double> q, std::span<double> dhdt) const {
   const std::size_t nx = grid_.nx;
-  for (std::size_t j = 0; j < ny_; ++j)
-    exner_tendency(q.subspan(j * (nx + 1), nx + 1), grid_.dx, dhdt.subspan(j * nx, nx));
-  if (transverse())
-    add_transverse_tendency(q.subspan(ny_ * (nx + 1)), nx, dy_, dhdt);
+  const auto qy = q.subspan(ny_ * (nx + 1));
+  // Slice by slice, both directions at once, so that each row of dh/dt is written once in cache.
+  for (std::size_t j = 0; j < ny_; ++j) {
+    const auto row = dhdt.subspan(j * nx, nx);
+    exner_tendency(q.subspan(j * (nx + 1), nx + 1), grid_.dx, row);
+    if (transverse()) // faces j and j + 1 of the slice
+      add_transverse_tendency(qy.subspan(j * nx, 2 * nx), nx, dy_, row);
+  }
 }
 
 BoundaryExchange SlicedModel::boundary_exchange(std::span<const double> q) const {

@@ -77,9 +77,10 @@ std::vector<double> limited_as_written(const std::vector<double>& h,
   for (std::size_t j = 0; j < rows; ++j)
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t c = j * n + i, f = j * (n + 1) + i;
-      const double budget = std::max(0.0, h[c] - floor[c] + dt * (qx[f] - qx[f + 1]) / dx);
+      const double budget = std::max(0.0, h[c] - floor[c] + (qx[f] - qx[f + 1]) * (dt / dx));
       const double out = std::max(0.0, -qy[c]) + std::max(0.0, qy[c + n]);
-      factor[c] = out * dt / spacing > budget ? (1.0 - 1e-12) * budget * spacing / (out * dt) : 1.0;
+      const double wanted = out * (dt / spacing);
+      factor[c] = wanted > budget ? (1.0 - 1e-12) * budget / wanted : 1.0;
     }
   for (std::size_t j = 0; j <= rows; ++j)
     for (std::size_t i = 0; i < n; ++i) {
