@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "dunes/io/archive.hpp"
 #include "dunes/physics/exner.hpp"
 #include "dunes/physics/weng.hpp"
 
@@ -34,6 +35,11 @@ ShearSymbolFunction full_shear_symbol(const ModelParams& p, const Scales& s) {
   };
 }
 } // namespace
+
+void serialize(Archive& a, Flow& flow) {
+  a("u_star", flow.u_star);
+  a("direction", flow.direction);
+}
 
 SlicedModel::SlicedModel(const ModelParams& params, std::vector<double> floor)
     : params_(params), grid_(params.grid.nx, params.grid.length, params.grid.boundary),

@@ -36,7 +36,12 @@ namespace dunes {
 struct Flow {
   double u_star = 0.0; // m/s
   int direction = 1;   // +1, -1, or 0 for stopped flow
+  bool operator==(const Flow&) const = default;
 };
+
+class Archive;
+// The flow's fields in a checkpoint (io/archive.hpp), listed once for every part that keeps one.
+void serialize(Archive& a, Flow& flow);
 
 // What a flux evaluation saw, kept for output and diagnostics (lab frame).
 struct FluxFields {

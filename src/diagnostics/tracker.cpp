@@ -159,8 +159,7 @@ void serialize(Archive& a, PhaseSummary& p) {
 }
 
 void DuneTracker::serialize(Archive& a) {
-  a("flow.u_star", flow_.u_star);
-  a("flow.direction", flow_.direction);
+  a.part("flow", flow_, [](Archive& part, Flow& f) { dunes::serialize(part, f); });
   a("last_direction", last_direction_);
   a("phase", phase_);
   a("phase_start", phase_start_);

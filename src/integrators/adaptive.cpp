@@ -163,8 +163,7 @@ void AdaptiveStepper::serialize(Archive& a) {
   a("started", started);
   a("first_step", first_step_);
   a("restart_step", restart_step_);
-  a("flow.u_star", flow_.u_star);
-  a("flow.direction", flow_.direction);
+  a.part("flow", flow_, [](Archive& part, Flow& f) { dunes::serialize(part, f); });
   a("inlet_flux", inlet_flux_);
   a("anchor.time", anchor_time_);
   a("anchor.first_step", anchor_step_);
@@ -218,7 +217,7 @@ StepReport AdaptiveStepper::step(SlicedModel& model, State& s, const StepControl
                                " steps replayed from its anchor do not reach the checkpoint's");
   }
   const bool changed = memory_ == nullptr || limits_.size() >= max_replay || !holds() ||
-                       flow.u_star != flow_.u_star || flow.direction != flow_.direction ||
+                       flow != flow_ ||
                        model.inlet_flux() != inlet_flux_; // recirculation: a new inflow
   if (changed)
     begin(s);
