@@ -18,6 +18,7 @@
 #include "dunes/initial.hpp"
 #include "dunes/integrators/explicit.hpp"
 #include "dunes/model.hpp"
+#include "dunes/vectorised.hpp"
 
 using namespace dunes;
 
@@ -94,7 +95,7 @@ void BM_ProfileStep(benchmark::State& st) {
 }
 
 // The cone of cone_bed.hpp, advanced 20 steps so that it has avalanched and grown a bubble.
-void BM_SlicedStep(benchmark::State& st) {
+void sliced_step(benchmark::State& st) {
   const auto nx = static_cast<std::size_t>(st.range(0)), ny = static_cast<std::size_t>(st.range(1));
   bench::ConeBed bed(nx, ny, st.range(2) != 0);
   State s;
@@ -112,6 +113,20 @@ void BM_SlicedStep(benchmark::State& st) {
   st.counters["cells"] = cells;
   st.counters["ns_per_cell"] = benchmark::Counter(
       cells, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_SlicedStep(benchmark::State& st) {
+  sliced_step(st);
+}
+
+// The same with the loops of vectorised.hpp in their baseline builds only: what the AVX2 builds
+// save (the same where the processor has no AVX2). With --benchmark_enable_random_interleaving
+// the two alternate, which keeps the comparison fair on a machine whose speed drifts.
+void BM_SlicedStepBaselineBuilds(benchmark::State& st) {
+  const bool before = avx2_builds_in_use();
+  use_avx2_builds(false);
+  sliced_step(st);
+  use_avx2_builds(before);
 }
 
 // The transforms of one flux evaluation: rows of n cells (batched, `rows` of them), or one 2D
@@ -181,6 +196,7 @@ void bed_sizes(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMillisecond);
 }
 BENCHMARK(BM_SlicedStep)->Apply(bed_sizes);
+BENCHMARK(BM_SlicedStepBaselineBuilds)->Apply(bed_sizes);
 BENCHMARK(BM_FftPairs)->Apply(bed_sizes);
 BENCHMARK(BM_FftPairsEstimated)->Apply(bed_sizes);
 BENCHMARK_MAIN();

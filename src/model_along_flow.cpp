@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "dunes/physics/exner.hpp"
+#include "dunes/vectorised.hpp"
 
 namespace dunes {
 
@@ -64,16 +65,18 @@ void SlicedModel::fluxes_of_rows(std::size_t first, std::size_t rows, std::span<
     const auto deflection = std::span(deflection_).subspan(begin, n);
     // cos of the stress's angle to x waits in q_sat_y until the saturated flux is split below.
     const auto cos_angle = std::span(q_sat_y_).subspan(begin, n);
-    for (std::size_t c = 0; c < n; ++c) {
-      const double tx = tau0 * (1.0 + tau[c]), ty = tau0 * deflection[c];
-      const bool moving = !in_bubble[c] && tx > 0.0;
-      // A stress is far from overflow, so the plain norm serves (std::hypot does not vectorise).
-      const double magnitude = std::sqrt(tx * tx + ty * ty);
-      tau[c] = moving ? magnitude : 0.0;
-      // sin of the stress's angle to x: bounded where tau_x is small (the lee), where tan is not
-      deflection[c] = moving ? ty / magnitude : 0.0;
-      cos_angle[c] = moving ? tx / magnitude : 1.0;
-    }
+    vectorised([&]() DUNES_INLINED { // bound by the square roots and divisions
+      for (std::size_t c = 0; c < n; ++c) {
+        const double tx = tau0 * (1.0 + tau[c]), ty = tau0 * deflection[c];
+        const bool moving = !in_bubble[c] && tx > 0.0;
+        // A stress is far from overflow, so the plain norm serves (std::hypot does not vectorise).
+        const double magnitude = std::sqrt(tx * tx + ty * ty);
+        tau[c] = moving ? magnitude : 0.0;
+        // sin of the stress's angle to x: bounded where tau_x is small (the lee), where tan is not
+        deflection[c] = moving ? ty / magnitude : 0.0;
+        cos_angle[c] = moving ? tx / magnitude : 1.0;
+      }
+    });
   } else {
     total_shear_stress(tau0, in_bubble, tau);
   }

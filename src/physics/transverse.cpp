@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "dunes/largest.hpp"
+#include "dunes/vectorised.hpp"
 
 namespace dunes {
 
@@ -47,7 +48,7 @@ void add_transverse_tendency(std::span<const double> qy, std::size_t nx, double 
 }
 
 namespace {
-double positive_part(double v) {
+DUNES_INLINED inline double positive_part(double v) {
   return v > 0.0 ? v : 0.0; // a plain select, unlike std::max, so that loops vectorise
 }
 
@@ -57,8 +58,8 @@ double positive_part(double v) {
 struct Outflow {
   double budget, wanted;
 };
-Outflow outflow(double cover, double net_inflow, double dt_over_dx, double dt_over_dy, double down,
-                double up) {
+DUNES_INLINED inline Outflow outflow(double cover, double net_inflow, double dt_over_dx,
+                                     double dt_over_dy, double down, double up) {
   const double out = positive_part(-down) + positive_part(up); // over faces j and j + 1
   return {positive_part(cover + net_inflow * dt_over_dx), out * dt_over_dy};
 }
@@ -72,7 +73,7 @@ void limit_transverse_outflow(std::span<const double> h, std::span<const double>
   const double dt_over_dx = dt / dx, dt_over_dy = dt / s.dy;
   // Each face has one donor, the slice below it for a flux towards +y and the slice above
   // otherwise; faces 0 and ny wrap round on a periodic y axis and carry nothing with walls.
-  auto scale_face = [&](std::size_t j) {
+  auto scale_face = [&](std::size_t j) DUNES_INLINED {
     const std::size_t below = (j == 0 ? ny : j) - 1, above = j == ny ? 0 : j;
     const double* from_below = share.data() + below * nx;
     const double* from_above = share.data() + above * nx;
@@ -82,26 +83,28 @@ void limit_transverse_outflow(std::span<const double> h, std::span<const double>
       face[i] *= face[i] > 0.0 ? below_factor : above_factor;
     }
   };
-  for (std::size_t j = 0; j < ny; ++j) {
-    const double* cover_top = h.data() + j * nx;
-    const double* cover_bottom = floor.data() + j * nx;
-    const double* faces_x = qx.data() + j * (nx + 1);
-    const double* faces_y = qy.data() + j * nx; // faces j, then j + 1 at nx further
-    double* factor = share.data() + j * nx;
-    // Every cell at once: a branch-free loop that vectorises (the quotient of a cell that gives
-    // nothing is computed and discarded).
-    for (std::size_t i = 0; i < nx; ++i) {
-      const Outflow o = outflow(cover_top[i] - cover_bottom[i], faces_x[i] - faces_x[i + 1],
-                                dt_over_dx, dt_over_dy, faces_y[i], faces_y[i + nx]);
-      factor[i] = o.wanted > o.budget ? (1.0 - 1e-12) * o.budget / o.wanted : 1.0;
+  vectorised([&]() DUNES_INLINED { // bound by the divisions
+    for (std::size_t j = 0; j < ny; ++j) {
+      const double* cover_top = h.data() + j * nx;
+      const double* cover_bottom = floor.data() + j * nx;
+      const double* faces_x = qx.data() + j * (nx + 1);
+      const double* faces_y = qy.data() + j * nx; // faces j, then j + 1 at nx further
+      double* factor = share.data() + j * nx;
+      // Every cell at once: a branch-free loop that vectorises (the quotient of a cell that gives
+      // nothing is computed and discarded).
+      for (std::size_t i = 0; i < nx; ++i) {
+        const Outflow o = outflow(cover_top[i] - cover_bottom[i], faces_x[i] - faces_x[i + 1],
+                                  dt_over_dx, dt_over_dy, faces_y[i], faces_y[i + nx]);
+        factor[i] = o.wanted > o.budget ? (1.0 - 1e-12) * o.budget / o.wanted : 1.0;
+      }
+      // Face j has both its donors' factors now, and slice j has read it unscaled: scaling it
+      // while the rows are still in cache saves a second pass over the field.
+      if (j > 0)
+        scale_face(j);
     }
-    // Face j has both its donors' factors now, and slice j has read it unscaled: scaling it
-    // while the rows are still in cache saves a second pass over the field.
-    if (j > 0)
-      scale_face(j);
-  }
-  scale_face(0);
-  scale_face(ny);
+    scale_face(0);
+    scale_face(ny);
+  });
   // On a periodic y axis faces 0 and ny are one face with one donor, so both copies were
   // scaled alike and still agree.
 }
