@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "dunes/vectorised.hpp"
+
 namespace dunes {
 
 Grid1D::Grid1D(std::size_t n, double length_m, Boundary b)
@@ -12,7 +14,7 @@ Grid1D::Grid1D(std::size_t n, double length_m, Boundary b)
 }
 
 namespace {
-double central_difference(double ahead, double behind, double dx) {
+DUNES_INLINED inline double central_difference(double ahead, double behind, double dx) {
   return (ahead - behind) / (2.0 * dx);
 }
 } // namespace
@@ -28,8 +30,10 @@ double bed_slope(std::span<const double> h, std::size_t i, double dx, bool perio
 
 void bed_slopes(std::span<const double> h, double dx, bool periodic, std::span<double> slope) {
   const std::size_t n = h.size();
-  for (std::size_t i = 1; i + 1 < n; ++i)
-    slope[i] = central_difference(h[i + 1], h[i - 1], dx);
+  vectorised([=]() DUNES_INLINED { // bound by the divisions
+    for (std::size_t i = 1; i + 1 < n; ++i)
+      slope[i] = central_difference(h[i + 1], h[i - 1], dx);
+  });
   slope[0] = bed_slope(h, 0, dx, periodic);
   slope[n - 1] = bed_slope(h, n - 1, dx, periodic);
 }

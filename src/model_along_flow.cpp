@@ -65,7 +65,7 @@ void SlicedModel::fluxes_of_rows(std::size_t first, std::size_t rows, std::span<
     const auto deflection = std::span(deflection_).subspan(begin, n);
     // cos of the stress's angle to x waits in q_sat_y until the saturated flux is split below.
     const auto cos_angle = std::span(q_sat_y_).subspan(begin, n);
-    vectorised([&]() DUNES_INLINED { // bound by the square roots and divisions
+    vectorised([=]() DUNES_INLINED { // bound by the square roots and divisions
       for (std::size_t c = 0; c < n; ++c) {
         const double tx = tau0 * (1.0 + tau[c]), ty = tau0 * deflection[c];
         const bool moving = !in_bubble[c] && tx > 0.0;

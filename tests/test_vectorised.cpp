@@ -1,5 +1,5 @@
 // The two builds of the loops in vectorised.hpp (AVX2 and the baseline) give the same bits: at
-// the level of each loop, and over a few steps of a full 3D run that passes through all of them.
+// the level of each loop, and over sliced and full 3D runs that pass through all of them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -58,8 +58,6 @@ TEST(Vectorised, TheSwitchFollowsTheProcessor) {
 
 TEST(Vectorised, SaturatedFluxIsTheSameInBothBuilds) {
   REQUIRE_TWO_BUILDS();
-  ModelParams p;
-  const SaturatedFlux law(p);
   // Stresses across the threshold, on slopes up and down, and an odd count (a remainder loop).
   const std::size_t n = 1001;
   std::vector<double> tau(n), slope(n);
@@ -68,14 +66,19 @@ TEST(Vectorised, SaturatedFluxIsTheSameInBothBuilds) {
              (1.0 + 1e-3 * static_cast<double>(i));
     slope[i] = 0.6 * std::cos(0.7 * static_cast<double>(i));
   }
-  const auto [baseline, avx2] = both_builds<std::vector<double>>([&] {
-    std::vector<double> q(n);
-    law(tau, slope, q);
-    return q;
-  });
-  expect_same_bits(baseline, avx2);
-  EXPECT_GT(std::count(baseline.begin(), baseline.end(), 0.0), 50);
-  EXPECT_LT(std::count(baseline.begin(), baseline.end(), 0.0), 950);
+  for (const TransportLaw law_kind : {TransportLaw::mpm, TransportLaw::aeolian}) {
+    ModelParams p;
+    p.transport.law = law_kind; // exponents 3/2 and 1: each its own loop
+    const SaturatedFlux law(p);
+    const auto [baseline, avx2] = both_builds<std::vector<double>>([&] {
+      std::vector<double> q(n);
+      law(tau, slope, q);
+      return q;
+    });
+    expect_same_bits(baseline, avx2);
+    EXPECT_GT(std::count(baseline.begin(), baseline.end(), 0.0), 50);
+    EXPECT_LT(std::count(baseline.begin(), baseline.end(), 0.0), 950);
+  }
 }
 
 TEST(Vectorised, TransverseLimitIsTheSameInBothBuilds) {
@@ -103,14 +106,17 @@ TEST(Vectorised, TransverseLimitIsTheSameInBothBuilds) {
   EXPECT_GT(scaled, 50u); // the limit is exercised
 }
 
-TEST(Vectorised, AFullThreeDimensionalRunIsTheSameInBothBuilds) {
+// A cone on a bare floor (the floor and transverse limits act), sliced (the 1D stress of every
+// slice) and under the full 3D stress.
+class VectorisedRun : public testing::TestWithParam<bool> {};
+
+TEST_P(VectorisedRun, IsTheSameInBothBuilds) {
   REQUIRE_TWO_BUILDS();
-  // A cone on a bare floor (the floor and transverse limits act) under the full 3D stress.
   const std::size_t nx = 64, ny = 24;
   const double length = 0.4, width = 0.15, dx = length / nx, dy = width / ny;
   ModelParams p;
   p.grid = {nx, length, Boundary::periodic};
-  p.slices = {ny, width, true, Coupling::flux_proportional, 0.0, true};
+  p.slices = {ny, width, true, Coupling::flux_proportional, 0.0, GetParam()};
   std::vector<double> h(nx * ny), floor(nx * ny, 0.0);
   for (std::size_t j = 0; j < ny; ++j)
     for (std::size_t i = 0; i < nx; ++i)
@@ -128,3 +134,8 @@ TEST(Vectorised, AFullThreeDimensionalRunIsTheSameInBothBuilds) {
   expect_same_bits(baseline, avx2);
   EXPECT_NE(baseline, h); // the bed moved
 }
+
+INSTANTIATE_TEST_SUITE_P(BothStresses, VectorisedRun, testing::Bool(),
+                         [](const testing::TestParamInfo<bool>& full) {
+                           return full.param ? "Full" : "Sliced";
+                         });

@@ -3,12 +3,16 @@
 #include <algorithm>
 #include <array>
 
+#include "dunes/vectorised.hpp"
+
 namespace dunes {
 
 void exner_tendency(std::span<const double> q, double dx, std::span<double> dhdt) {
   const double inv_dx = 1.0 / dx;
-  for (std::size_t i = 0; i < dhdt.size(); ++i)
-    dhdt[i] = -(q[i + 1] - q[i]) * inv_dx;
+  vectorised([=]() DUNES_INLINED {
+    for (std::size_t i = 0; i < dhdt.size(); ++i)
+      dhdt[i] = -(q[i + 1] - q[i]) * inv_dx;
+  });
 }
 
 namespace {

@@ -8,6 +8,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "dunes/vectorised.hpp"
+
 namespace dunes {
 
 std::size_t padded_transform_size(std::size_t nx, bool periodic) {
@@ -103,11 +105,14 @@ void ShearKernel::perturbation(std::span<const double> surface, std::span<double
 
   fftw_execute(static_cast<fftw_plan>(forward_));
   const std::size_t n_modes = symbol_.size();
-  for (std::size_t r = 0; r < rows_; ++r) {
-    std::complex<double>* spec = spectrum_ + r * n_modes;
-    for (std::size_t m = 0; m < n_modes; ++m)
-      spec[m] = finite_product(spec[m], symbol_[m]);
-  }
+  vectorised([rows = rows_, spectrum = spectrum_, symbol = symbol_.data(), n_modes]()
+                 DUNES_INLINED {
+                   for (std::size_t r = 0; r < rows; ++r) {
+                     std::complex<double>* spec = spectrum + r * n_modes;
+                     for (std::size_t m = 0; m < n_modes; ++m)
+                       spec[m] = finite_product(spec[m], symbol[m]);
+                   }
+                 });
   fftw_execute(static_cast<fftw_plan>(backward_));
   for (std::size_t r = 0; r < rows_; ++r)
     std::copy(real_ + r * n_fft_, real_ + r * n_fft_ + nx_, tau_hat1.begin() + r * nx_);
@@ -115,11 +120,13 @@ void ShearKernel::perturbation(std::span<const double> surface, std::span<double
 
 void total_shear_stress(double tau0, std::span<const unsigned char> in_bubble,
                         std::span<double> tau) {
-  for (std::size_t i = 0; i < tau.size(); ++i) {
-    const double t = tau0 * (1.0 + tau[i]);
-    const double positive = t > 0.0 ? t : 0.0; // std::max(0, t) as a select that vectorises
-    tau[i] = in_bubble[i] ? 0.0 : positive;
-  }
+  vectorised([=]() DUNES_INLINED {
+    for (std::size_t i = 0; i < tau.size(); ++i) {
+      const double t = tau0 * (1.0 + tau[i]);
+      const double positive = t > 0.0 ? t : 0.0; // std::max(0, t) as a select that vectorises
+      tau[i] = in_bubble[i] ? 0.0 : positive;
+    }
+  });
 }
 
 } // namespace dunes

@@ -64,12 +64,12 @@ void SaturatedFlux::operator()(std::span<const double> tau, std::span<const doub
   const double tau_t = tau_t_, inv_mu = inv_mu_, prefactor = prefactor_;
   // The threshold and the excess as in operator()(tau, slope); a cell below threshold gets 0
   // (the select keeps sqrt off negative numbers; that value is discarded anyway).
-  auto excess = [&](std::size_t i) DUNES_INLINED {
+  auto excess = [=](std::size_t i) DUNES_INLINED {
     const double threshold = tau_t * (1.0 + slope[i] * inv_mu);
     return tau[i] - (threshold > 0.0 ? threshold : 0.0);
   };
   if (exponent_ == 1.5) {
-    vectorised([&]() DUNES_INLINED { // bound by the square roots
+    vectorised([=]() DUNES_INLINED { // bound by the square roots
       for (std::size_t i = 0; i < n; ++i) {
         const double e = excess(i);
         const double flux = prefactor * e * std::sqrt(e > 0.0 ? e : 0.0);
@@ -77,10 +77,12 @@ void SaturatedFlux::operator()(std::span<const double> tau, std::span<const doub
       }
     });
   } else if (exponent_ == 1.0) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const double e = excess(i);
-      q[i] = e <= 0.0 ? 0.0 : prefactor * e;
-    }
+    vectorised([=]() DUNES_INLINED {
+      for (std::size_t i = 0; i < n; ++i) {
+        const double e = excess(i);
+        q[i] = e <= 0.0 ? 0.0 : prefactor * e;
+      }
+    });
   } else {
     for (std::size_t i = 0; i < n; ++i)
       q[i] = of_excess(excess(i));

@@ -11,7 +11,8 @@ namespace dunes {
 
 namespace {
 // Diffusivity at a y-face from the cells on either side (m^2/s).
-double face_diffusivity(const TransverseSettings& s, double flux_a, double flux_b) {
+DUNES_INLINED inline double face_diffusivity(const TransverseSettings& s, double flux_a,
+                                             double flux_b) {
   if (s.law == TransverseLaw::linear)
     return s.diffusivity;
   return s.deflection * 0.5 * (std::abs(flux_a) + std::abs(flux_b));
@@ -22,11 +23,13 @@ void transverse_fluxes(std::span<const double> h, std::span<const double> flux, 
                        const TransverseSettings& s, std::span<double> qy) {
   const std::size_t ny = h.size() / nx;
   const double inv_dy = 1.0 / s.dy;
-  for (std::size_t j = 1; j < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i) {
-      const std::size_t a = (j - 1) * nx + i, b = j * nx + i;
-      qy[j * nx + i] = -face_diffusivity(s, flux[a], flux[b]) * (h[b] - h[a]) * inv_dy;
-    }
+  vectorised([=]() DUNES_INLINED {
+    for (std::size_t j = 1; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        const std::size_t a = (j - 1) * nx + i, b = j * nx + i;
+        qy[j * nx + i] = -face_diffusivity(s, flux[a], flux[b]) * (h[b] - h[a]) * inv_dy;
+      }
+  });
   for (std::size_t i = 0; i < nx; ++i) {
     double wrap = 0.0;
     if (s.periodic && ny > 1) {
@@ -42,9 +45,11 @@ void add_transverse_tendency(std::span<const double> qy, std::size_t nx, double 
                              std::span<double> dhdt) {
   const std::size_t ny = dhdt.size() / nx;
   const double inv_dy = 1.0 / dy;
-  for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i)
-      dhdt[j * nx + i] -= (qy[(j + 1) * nx + i] - qy[j * nx + i]) * inv_dy;
+  vectorised([=]() DUNES_INLINED {
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i)
+        dhdt[j * nx + i] -= (qy[(j + 1) * nx + i] - qy[j * nx + i]) * inv_dy;
+  });
 }
 
 namespace {
@@ -73,7 +78,7 @@ void limit_transverse_outflow(std::span<const double> h, std::span<const double>
   const double dt_over_dx = dt / dx, dt_over_dy = dt / s.dy;
   // Each face has one donor, the slice below it for a flux towards +y and the slice above
   // otherwise; faces 0 and ny wrap round on a periodic y axis and carry nothing with walls.
-  auto scale_face = [&](std::size_t j) DUNES_INLINED {
+  auto scale_face = [=](std::size_t j) DUNES_INLINED {
     const std::size_t below = (j == 0 ? ny : j) - 1, above = j == ny ? 0 : j;
     const double* from_below = share.data() + below * nx;
     const double* from_above = share.data() + above * nx;
@@ -83,7 +88,7 @@ void limit_transverse_outflow(std::span<const double> h, std::span<const double>
       face[i] *= face[i] > 0.0 ? below_factor : above_factor;
     }
   };
-  vectorised([&]() DUNES_INLINED { // bound by the divisions
+  vectorised([=]() DUNES_INLINED { // bound by the divisions
     for (std::size_t j = 0; j < ny; ++j) {
       const double* cover_top = h.data() + j * nx;
       const double* cover_bottom = floor.data() + j * nx;
