@@ -105,14 +105,16 @@ void ShearKernel::perturbation(std::span<const double> surface, std::span<double
 
   fftw_execute(static_cast<fftw_plan>(forward_));
   const std::size_t n_modes = symbol_.size();
-  vectorised([rows = rows_, spectrum = spectrum_, symbol = symbol_.data(), n_modes]()
-                 DUNES_INLINED {
-                   for (std::size_t r = 0; r < rows; ++r) {
-                     std::complex<double>* spec = spectrum + r * n_modes;
-                     for (std::size_t m = 0; m < n_modes; ++m)
-                       spec[m] = finite_product(spec[m], symbol[m]);
-                   }
-                 });
+  const std::size_t rows = rows_;
+  std::complex<double>* const spectrum = spectrum_;
+  const std::complex<double>* const symbol = symbol_.data();
+  vectorised([=]() DUNES_INLINED {
+    for (std::size_t r = 0; r < rows; ++r) {
+      std::complex<double>* spec = spectrum + r * n_modes;
+      for (std::size_t m = 0; m < n_modes; ++m)
+        spec[m] = finite_product(spec[m], symbol[m]);
+    }
+  });
   fftw_execute(static_cast<fftw_plan>(backward_));
   for (std::size_t r = 0; r < rows_; ++r)
     std::copy(real_ + r * n_fft_, real_ + r * n_fft_ + nx_, tau_hat1.begin() + r * nx_);

@@ -1,6 +1,7 @@
 #include "dunes/physics/shear2d.hpp"
 
 #include "dunes/physics/shear.hpp"
+#include "dunes/vectorised.hpp"
 
 #include <fftw3.h>
 
@@ -105,10 +106,17 @@ void ShearKernel2D::perturbation(std::span<const double> surface, std::span<doub
     std::fill(row + nx_, row + n_fft_x_, 0.0);
   }
   fftw_execute(static_cast<fftw_plan>(forward_));
-  for (std::size_t k = 0; k < symbol_x_.size(); ++k) {
-    spectrum_y_[k] = finite_product(spectrum_[k], symbol_y_[k]);
-    spectrum_[k] = finite_product(spectrum_[k], symbol_x_[k]);
-  }
+  const std::size_t modes = symbol_x_.size();
+  std::complex<double>* const spectrum = spectrum_;
+  std::complex<double>* const spectrum_y = spectrum_y_;
+  const std::complex<double>* const symbol_x = symbol_x_.data();
+  const std::complex<double>* const symbol_y = symbol_y_.data();
+  vectorised([=]() DUNES_INLINED {
+    for (std::size_t k = 0; k < modes; ++k) {
+      spectrum_y[k] = finite_product(spectrum[k], symbol_y[k]);
+      spectrum[k] = finite_product(spectrum[k], symbol_x[k]);
+    }
+  });
   fftw_execute(static_cast<fftw_plan>(backward_));
   for (std::size_t j = 0; j < ny_; ++j)
     std::copy(real_ + j * n_fft_x_, real_ + j * n_fft_x_ + nx_, tx.begin() + j * nx_);
