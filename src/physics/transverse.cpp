@@ -58,7 +58,8 @@ DUNES_INLINED inline double positive_part(double v) {
 }
 
 // What cell c may give (m) and what its outgoing transverse fluxes would take (m) in a step of
-// dt: `net_inflow` is the streamwise net inflow (m^2/s), the factors dt/dx and dt/dy are given
+// dt: `cover` (m) above the floor, `net_inflow` the streamwise net inflow (m^2/s), `down` and
+// `up` the fluxes (m^2/s) on its faces j and j + 1; dt/dx and dt/dy (s/m) come in precomputed
 // so that no cell needs a division for them (the limited share still takes one).
 struct Outflow {
   double budget, wanted;

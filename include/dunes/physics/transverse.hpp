@@ -30,8 +30,9 @@ void transverse_fluxes(std::span<const double> h, std::span<const double> flux, 
 void add_transverse_tendency(std::span<const double> qy, std::size_t nx, double dy,
                              std::span<double> dhdt);
 
-// Scales the transverse fluxes qy down where a cell would give more across the slices, in a step
-// of dt (s), than it has left after the streamwise part of the step: its cover h - floor plus dt
+// The non-erodible floor across the slices (physics.md §4.4): scales the transverse fluxes qy down
+// where a cell would give more across the slices, in a step of dt (s), than it has left after the
+// streamwise part of the step: its cover h - floor plus dt
 // times its streamwise net inflow from the x-face fluxes qx (ny x (nx+1), spacing dx). The
 // outgoing fluxes of a cell shrink together, to a hair below what it has; each face has one
 // donor, so the update stays conservative, and ignoring transverse inflow keeps it safe.
