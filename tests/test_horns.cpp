@@ -38,3 +38,53 @@ TEST(Horns, CrescentHornsAndWidth) {
   const Planform r = measure_planform(h, floor, nx, d, d, -1, 1e-3);
   EXPECT_LT(r.horn_mean, 0.06);
 }
+
+// A crescent whose horns are ramps: thickness falls linearly to zero at known tips, and the crest
+// is a parabola along x with its vertex between cells.
+struct RampCrescent {
+  std::size_t nx = 400, ny = 100;
+  double dx = 1e-3, dy = 1e-3, edge = 1e-3;
+  std::vector<double> h = std::vector<double>(nx * ny, 0.0), floor = std::vector<double>(nx * ny);
+  // Crest vertex at x = crest (m) on row 50; horn tips (thickness = edge) at tip_left, tip_right
+  // on rows 20 and 80.
+  RampCrescent(double crest, double tip_left, double tip_right) {
+    for (std::size_t i = 0; i < nx; ++i) {
+      const double x = (static_cast<double>(i) + 0.5) * dx;
+      for (std::size_t j = 40; j <= 60; ++j) // the body, highest on row 50
+        h[j * nx + i] = std::max(0.0, 0.02 - 40.0 * (x - crest) * (x - crest) -
+                                          1e-4 * std::abs(static_cast<double>(j) - 50.0));
+      // Horns: 2 mm thick upstream, thinning by 0.05 m per m to the edge height at the tip.
+      auto ramp = [&](double tip) { return std::max(0.0, edge + 0.05 * (tip - x)); };
+      h[20 * nx + i] = std::min(ramp(tip_left), 0.002);
+      h[80 * nx + i] = std::min(ramp(tip_right), 0.002);
+    }
+  }
+  Planform measure() const { return measure_planform(h, floor, nx, dx, dy, +1, edge); }
+};
+
+TEST(Horns, HornTipsAndCrestAreFoundBetweenCells) {
+  const RampCrescent bed(0.1503, 0.2527, 0.2261);
+  const Planform p = bed.measure();
+  ASSERT_TRUE(p.found);
+  EXPECT_NEAR(p.crest_x, 0.1503, 1e-9); // a parabola's vertex is found exactly
+  EXPECT_NEAR(p.horn_left, 0.2527 - 0.1503, 1e-9);
+  EXPECT_NEAR(p.horn_right, 0.2261 - 0.1503, 1e-9);
+}
+
+TEST(Horns, AHornThatCreepsByAQuarterCellLengthensByAQuarterCell) {
+  for (double shift : {0.25e-3, 0.5e-3, 0.75e-3}) {
+    const Planform before = RampCrescent(0.1503, 0.2527, 0.2261).measure();
+    const Planform after = RampCrescent(0.1503, 0.2527 + shift, 0.2261 + shift).measure();
+    EXPECT_NEAR(after.horn_mean - before.horn_mean, shift, 1e-9) << shift;
+  }
+}
+
+TEST(Horns, TheWidthIsMeasuredToWhereTheCoverCrossesTheEdgeHeight) {
+  // Rows 20 and 80 hold the horns, 2 mm thick; row 19 is bare and row 81 half an edge height
+  // (0.5 mm) thick, so the edge height (1 mm) is crossed 1/2 and 2/3 of the way to them: 60 rows
+  // between the outer ones, 1/2 + 2/3 beyond.
+  RampCrescent bed(0.1503, 0.2527, 0.2261);
+  for (std::size_t i = 0; i < bed.nx; ++i)
+    bed.h[81 * bed.nx + i] = 0.5e-3;
+  EXPECT_NEAR(bed.measure().width, (60.0 + 0.5 + 2.0 / 3.0) * bed.dy, 1e-9);
+}

@@ -1,6 +1,7 @@
 #include "dunes/diagnostics/shape.hpp"
 
 #include "dunes/base/grid.hpp"
+#include "dunes/diagnostics/subcell.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -33,12 +34,9 @@ DuneShape measure_shape(std::span<const double> h, std::span<const double> floor
   double offset = 0.0;
   s.height = peak;
   if (periodic || (top > 0 && top + 1 < n)) {
-    const double a = thickness(top - 1), c = thickness(top + 1);
-    const double curvature = a - 2 * peak + c;
-    if (curvature < 0.0) {
-      offset = std::clamp(0.5 * (a - c) / curvature, -0.5, 0.5);
-      s.height = peak - 0.25 * (a - c) * offset;
-    }
+    const SubcellPeak vertex = parabolic_peak(thickness(top - 1), peak, thickness(top + 1));
+    offset = vertex.offset;
+    s.height = vertex.value;
   }
   const double crest = (static_cast<double>(top) + 0.5 + offset) * dx;
 
@@ -51,7 +49,7 @@ DuneShape measure_shape(std::span<const double> h, std::span<const double> floor
         return (static_cast<double>(i) + 0.5 + 0.5 * double(step)) * dx; // domain edge
       const double e0 = thickness(i), e1 = thickness(next);
       if (e1 < edge_height) {
-        const double frac = (e0 - edge_height) / (e0 - e1);
+        const double frac = edge_crossing(e0, e1, edge_height);
         return (static_cast<double>(i) + 0.5 + frac * double(step)) * dx;
       }
       i = next;

@@ -2,8 +2,9 @@
 // The planform of a barchan on a sliced bed (physics.md §8.3): its horns, width and crest. The
 // footprint is where the sand stands more than `edge_height` above the thinnest cover; the horn
 // on each side of the crest line reaches as far downstream as the footprint does on that side,
-// and its length is measured from the crest along the flow. A dune that wraps around a periodic
-// x axis is not handled (barchan scenes use an open domain).
+// and its length is measured from the crest along the flow. Crest, tips and lateral edges are
+// interpolated between cells (subcell.hpp), so the lengths move continuously with the bed. A
+// dune that wraps around a periodic x axis is not handled (barchan scenes use an open domain).
 #include <cstddef>
 #include <span>
 
