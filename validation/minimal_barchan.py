@@ -1,0 +1,277 @@
+#!/usr/bin/python3
+"""The minimal barchan of the model: which cones of scene 2's sand (0.2 mm glass beads in water)
+become a barchan with two horns that lasts 2 t_c, over cone size and u*/u_t, for each transverse
+transport law and 3D fidelity. Writes validation/minimal_barchan.md (a section of the report),
+validation/figures/minimal_barchan.png and out/minimal_barchan/summary.csv.
+
+Every member is configs/barchan/minimal_cone.toml with the cone scaled by F (radius 11 F mm,
+height 5.4 F mm: scene 2's cone at the angle of repose), the bed scaled with it (length
+max(0.4, 0.15 F) m, width 0.1 F m, so that neighbours across the periodic width stay four cone
+diameters apart) at the scene's cells (dx = L_sat/2.1, dy = 2 dx), under u* (m/s), for
+DURATION_TC t_c of the cone (t_c of physics.md §8.1 with L = the cone's diameter).
+
+A record holds a barchan when (classify_record):
+  - its central slice has a slip face: a lee slope of at least the separation angle (20 deg),
+  - it is a crescent: the horns reach at least HORN_OVER_LEE times as far ahead of the crest as
+    the central slice's lee does (a cone's reach no further: ratio 1),
+  - it is isolated: its footprint covers less than ISOLATED_WIDTH of the bed's width.
+A member is a barchan when, from its first such record, every record for 2 t_c holds one (t_c
+from the dune's length at that record); "transient" when a barchan formed but did not last;
+"spread" when none formed; "short" when the run ended before 2 t_c had passed.
+
+Usage: /usr/bin/python3 validation/minimal_barchan.py [--sizes 2,2.8,4] [--ustar 0.0136,0.016,...]
+           [--laws flux_proportional,none] [--fidelities sliced] [-j 2] [--dunes PATH]
+           [--skip-runs] [--fine]
+  --skip-runs  only classify existing outputs and rewrite the section and figure
+  --fine       also each member at dx/2, dy/2 (its outputs beside, suffix _fine)
+"""
+import argparse
+import concurrent.futures as futures
+import csv
+import math
+import os
+import subprocess
+import sys
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import netCDF4  # noqa: E402
+import numpy as np  # noqa: E402
+
+import flume  # noqa: E402
+
+BASE_SCENE = os.path.join(flume.ROOT, "configs", "barchan", "minimal_cone.toml")
+OUT_DIR = os.path.join(flume.ROOT, "out", "minimal_barchan")
+SECTION = os.path.join(flume.ROOT, "validation", "minimal_barchan.md")
+FIGURE = os.path.join(flume.ROOT, "validation", "figures", "minimal_barchan.png")
+
+# Scene 2's material (configs/barchan/subaqueous_cone.toml) and the model's water defaults.
+DIAMETER, DENSITY_RATIO = 0.2e-3, 2.5
+CONE_RADIUS, CONE_HEIGHT = 11e-3, 5.4e-3  # m, scene 2's cone
+SATURATION_LENGTH = 4.4 * DENSITY_RATIO * DIAMETER  # m, 4.4 L_drag (physics.md §4.4)
+THRESHOLD_SHIELDS = 0.047  # transport.threshold_shields, water default (physics.md §4.2)
+U_THRESHOLD_TC = 0.007  # m/s, the study's u_th in t_c (physics.md §8.1)
+DX, DY = 0.4 / 384, 0.8 / 384  # m, minimal_cone.toml's cells
+SEPARATION_ANGLE_DEG = 20.0  # shear.separation_angle_deg, water default
+DURATION_TC = 3.0  # run length in t_c of the cone
+RECORDS = 60  # output records per run
+HORN_OVER_LEE = 1.5
+ISOLATED_WIDTH = 0.9
+KEEP_TC = 2.0  # a barchan must last this many t_c
+
+SIZES = (2.0, 2.8, 4.0)
+U_STARS = (0.0136, 0.016, 0.020, 0.026)  # m/s: u*/u_t = 1.15, 1.36, 1.70, 2.21
+LAWS = ("flux_proportional", "none")
+FIDELITIES = ("sliced",)
+SHEAR_OF_FIDELITY = {"sliced": "slices", "full": "full"}
+
+
+def u_threshold():
+    return math.sqrt(THRESHOLD_SHIELDS * (DENSITY_RATIO - 1) * flume.GRAVITY * DIAMETER)
+
+
+def cone_tc(size, u_star):
+    return flume.time_scale_tc(2 * CONE_RADIUS * size, DENSITY_RATIO, DIAMETER, u_star,
+                               U_THRESHOLD_TC)
+
+
+def member_name(fidelity, law, size, u_star, fine=False):
+    return f"{fidelity}_{law}_F{size:g}_u{u_star:g}" + ("_fine" if fine else "")
+
+
+def settings(fidelity, law, size, u_star, fine=False):
+    length = max(0.4, 0.15 * size)
+    width = 0.1 * size
+    refine = 2 if fine else 1
+    duration = DURATION_TC * cone_tc(size, u_star)
+    return [f"grid.length={length:g}", f"grid.nx={refine * 16 * round(length / DX / 16)}",
+            f"slices.width={width:g}", f"slices.ny={refine * 8 * round(width / DY / 8)}",
+            f"slices.coupling={law}", f"slices.shear={SHEAR_OF_FIDELITY[fidelity]}",
+            f"flow.u_star={u_star:g}", f"initial.volume={7.0e-7 * size**3:.6g}",
+            f"initial.height={CONE_HEIGHT * size:.6g}", f"initial.centre={0.3 * length:g}",
+            f"time.duration={duration:.6g}", f"output.every={duration / RECORDS:.6g}"]
+
+
+def run_member(dunes, member, fine=False):
+    out = os.path.join(OUT_DIR, member_name(*member, fine=fine) + ".nc")
+    cmd = [dunes, "run", BASE_SCENE, "-q", "--overwrite", "-o", out]
+    for s in settings(*member, fine=fine):
+        cmd += ["--set", s]
+    start = time.monotonic()
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"{member_name(*member, fine=fine)}: {done.stderr.strip()}")
+    return out, time.monotonic() - start
+
+
+def classify_record(ds, k, dx, bed_width):
+    """(barchan?, its numbers) for record k of an output."""
+    thickness = ds["h"][k, :, :] - ds["h_floor"][:, :]
+    row = thickness[int(np.argmax(thickness.max(axis=1)))]
+    top = int(np.argmax(row))
+    lee = row[top:]
+    lee_slope = float(np.degrees(np.arctan(np.max(-np.diff(lee)) / dx))) if lee.size > 1 else 0.0
+    length, stoss = float(ds["dune_length"][k]), float(ds["stoss_length"][k])
+    horn, width = float(ds["horn_length"][k]), float(ds["dune_width"][k])
+    lee_length = length - stoss
+    numbers = {"lee_slope_deg": lee_slope, "horn_over_lee": horn / lee_length
+               if lee_length > 0 else math.nan, "width_fraction": width / bed_width,
+               "length": length, "height": float(ds["crest_height"][k])}
+    barchan = (length > 0 and lee_slope >= SEPARATION_ANGLE_DEG
+               and numbers["horn_over_lee"] >= HORN_OVER_LEE
+               and numbers["width_fraction"] < ISOLATED_WIDTH)
+    return barchan, numbers
+
+
+def classify(path, u_star):
+    """The member's verdict and the numbers behind it."""
+    with netCDF4.Dataset(path) as ds:
+        ds.set_auto_mask(False)
+        x, y = ds["x"][:], ds["y"][:]
+        dx, bed_width = float(x[1] - x[0]), float(len(y) * (y[1] - y[0]))
+        t = ds["time"][:]
+        records = [classify_record(ds, k, dx, bed_width) for k in range(len(t))]
+        volume = ds["sand_volume"][:]
+    flags = [b for b, _ in records]
+    result = {"verdict": "spread", "formed_s": math.nan, "tc_s": math.nan, "kept_tc": 0.0,
+              "sand_left": float(volume[-1] / volume[0]), "end_s": float(t[-1])}
+    if not any(flags):
+        return result
+    first = flags.index(True)
+    tc = flume.time_scale_tc(records[first][1]["length"], DENSITY_RATIO, DIAMETER, u_star,
+                             U_THRESHOLD_TC)
+    kept_until = next((t[k] for k in range(first, len(t)) if not flags[k]), None)
+    kept = ((kept_until if kept_until is not None else t[-1]) - t[first]) / tc
+    result.update(formed_s=float(t[first]), tc_s=tc, kept_tc=float(kept))
+    if kept >= KEEP_TC:
+        result["verdict"] = "barchan"
+    elif kept_until is None:
+        result["verdict"] = "short"
+    else:
+        result["verdict"] = "transient"
+    at = records[first][1]
+    result.update({f"at_formation_{key}": value for key, value in at.items()})
+    return result
+
+
+COLUMNS = ["fidelity", "law", "size", "cone_diameter_Lsat", "u_star", "u_star_over_u_t",
+           "verdict", "formed_s", "tc_s", "kept_tc", "sand_left", "end_s", "wall_s"]
+
+
+def row_of(member, result, wall):
+    fidelity, law, size, u_star = member
+    return {"fidelity": fidelity, "law": law, "size": size,
+            "cone_diameter_Lsat": 2 * CONE_RADIUS * size / SATURATION_LENGTH,
+            "u_star": u_star, "u_star_over_u_t": u_star / u_threshold(), **result,
+            "wall_s": wall}
+
+
+def write_csv(rows, path):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, COLUMNS, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()})
+
+
+MARKERS = {"barchan": ("o", "black", "barchan, kept 2 t_c"),
+           "transient": ("o", "none", "barchan, lost before 2 t_c"),
+           "short": ("s", "none", "barchan, run ended before 2 t_c"),
+           "spread": ("x", "black", "no barchan")}
+
+
+def figure(rows):
+    panels = sorted({(r["fidelity"], r["law"]) for r in rows})
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.6), squeeze=False,
+                             sharey=True)
+    for ax, (fidelity, law) in zip(axes[0], panels):
+        for verdict, (marker, face, label) in MARKERS.items():
+            pts = [(r["u_star_over_u_t"], r["cone_diameter_Lsat"]) for r in rows
+                   if (r["fidelity"], r["law"]) == (fidelity, law) and r["verdict"] == verdict]
+            if pts:
+                ax.scatter(*zip(*pts), marker=marker, facecolors=face, edgecolors="black",
+                           s=60, label=label, linewidths=1.2)
+        ax.set_title(f"{fidelity}, coupling {law}", fontsize=10)
+        ax.set_xlabel("u*/u_t")
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("cone diameter / L_sat")
+    axes[0][-1].legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(FIGURE), exist_ok=True)
+    fig.savefig(FIGURE, dpi=120)
+
+
+def fmt(v):
+    return "–" if isinstance(v, float) and math.isnan(v) else (f"{v:.3g}" if isinstance(v, float)
+                                                              else str(v))
+
+
+def section(rows, command):
+    lines = ["## The minimal barchan of the model\n",
+             "Which cones of scene 2's sand become a barchan with two horns that lasts 2 t_c "
+             "(validation/minimal_barchan.py: a slip face on the central slice, horns reaching "
+             f"{HORN_OVER_LEE} times as far ahead of the crest as the central lee, a footprint "
+             f"narrower than {ISOLATED_WIDTH} of the bed; t_c from the dune's length when the "
+             f"barchan first forms). Cones of scene 2's shape scaled by F (diameter 22 F mm = "
+             f"{2 * CONE_RADIUS / SATURATION_LENGTH:.1f} F L_sat), u_t = {u_threshold():.4f} m/s "
+             f"(θ_t = {THRESHOLD_SHIELDS}), every run {DURATION_TC:g} t_c of its cone.\n",
+             f"Reproduce: `{command}`\n", "![minimal barchan](figures/minimal_barchan.png)\n",
+             "| fidelity | coupling | F | cone / L_sat | u* (m/s) | u*/u_t | verdict | formed (s) "
+             "| t_c (s) | kept (t_c) | sand left | wall (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append("| " + " | ".join(fmt(r[k]) for k in (
+            "fidelity", "law", "size", "cone_diameter_Lsat", "u_star", "u_star_over_u_t",
+            "verdict", "formed_s", "tc_s", "kept_tc", "sand_left", "wall_s")) + " |")
+    with open(SECTION, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", default=",".join(f"{s:g}" for s in SIZES))
+    ap.add_argument("--ustar", default=",".join(f"{u:g}" for u in U_STARS))
+    ap.add_argument("--laws", default=",".join(LAWS))
+    ap.add_argument("--fidelities", default=",".join(FIDELITIES))
+    ap.add_argument("-j", type=int, default=2)
+    ap.add_argument("--dunes", default=flume.DEFAULT_DUNES)
+    ap.add_argument("--skip-runs", action="store_true")
+    ap.add_argument("--fine", action="store_true")
+    a = ap.parse_args()
+    members = [(fid, law, float(s), float(u)) for fid in a.fidelities.split(",")
+               for law in a.laws.split(",") for s in a.sizes.split(",")
+               for u in a.ustar.split(",")]
+    os.makedirs(OUT_DIR, exist_ok=True)
+    walls = {}
+    if not a.skip_runs:
+        jobs = [(m, False) for m in members] + ([(m, True) for m in members] if a.fine else [])
+        # largest first, so that the pool's tail is short
+        jobs.sort(key=lambda j: -j[0][2] ** 3 * (2 if j[1] else 1))
+        with futures.ThreadPoolExecutor(a.j) as pool:
+            for (m, fine), (path, wall) in zip(jobs, pool.map(
+                    lambda j: run_member(a.dunes, *j), jobs)):
+                walls[member_name(*m, fine=fine)] = wall
+                print(f"{member_name(*m, fine=fine)}: {wall:.0f} s", flush=True)
+    rows = []
+    for fine in (False, True):
+        for m in members:
+            path = os.path.join(OUT_DIR, member_name(*m, fine=fine) + ".nc")
+            if os.path.exists(path):
+                r = row_of(m, classify(path, m[3]), walls.get(member_name(*m, fine=fine),
+                                                              math.nan))
+                r["fidelity"] += " dx/2" if fine else ""
+                rows.append(r)
+    write_csv(rows, os.path.join(OUT_DIR, "summary.csv"))
+    figure(rows)
+    section(rows, "/usr/bin/python3 validation/minimal_barchan.py " + " ".join(sys.argv[1:]))
+    for r in rows:
+        print(f"{r['fidelity']:12s} {r['law']:18s} F={r['size']:<4g} u*={r['u_star']:<7g} "
+              f"{r['verdict']:9s} kept {r['kept_tc']:.2f} t_c, sand left {r['sand_left']:.2f}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
