@@ -12,11 +12,12 @@ DURATION_TC t_c of the cone (t_c of physics.md §8.1 with L = the cone's diamete
 
 A record holds a barchan when (classify_record):
   - its central slice has a slip face: a lee slope of at least the separation angle (20 deg),
-  - it is a crescent: the horns reach at least HORN_OVER_LEE times as far ahead of the crest as
-    the central slice's lee does (a cone's reach no further: ratio 1),
+  - it is a crescent with two horns: on each side of the crest's row the footprint (thicker
+    than one grain) reaches at least HORN_OVER_LEE times as far ahead of the crest as the
+    central slice's lee does (a cone's reaches no further: ratio 1),
   - it is isolated: its footprint covers less than ISOLATED_WIDTH of the bed's width.
-A member is a barchan when, from its first such record, every record for 2 t_c holds one (t_c
-from the dune's length at that record); "transient" when a barchan formed but did not last;
+A member is a barchan when, from its first such record, the records for 2 t_c hold one (t_c
+from the dune's length at that record; it is lost at the first of two failing records in a row); "transient" when a barchan formed but did not last;
 "spread" when none formed; "short" when the run ended before 2 t_c had passed.
 
 Usage: /usr/bin/python3 validation/minimal_barchan.py [--sizes 2,2.8,4] [--ustar 0.0136,0.016,...]
@@ -56,7 +57,8 @@ THRESHOLD_SHIELDS = 0.047  # transport.threshold_shields, water default (physics
 U_THRESHOLD_TC = 0.007  # m/s, the study's u_th in t_c (physics.md §8.1)
 DX, DY = 0.4 / 384, 0.8 / 384  # m, minimal_cone.toml's cells
 SEPARATION_ANGLE_DEG = 20.0  # shear.separation_angle_deg, water default
-DURATION_TC = 3.0  # run length in t_c of the cone
+EDGE_HEIGHT = DIAMETER  # m, the scene's diagnostics.edge_diameters = 1
+DURATION_TC = 4.0  # run length in t_c of the cone (a barchan is longer than its cone)
 RECORDS = 60  # output records per run
 HORN_OVER_LEE = 1.5
 ISOLATED_WIDTH = 0.9
@@ -107,6 +109,16 @@ def run_member(dunes, member, fine=False):
     return out, time.monotonic() - start
 
 
+def horn_reaches(thickness, dx, edge):
+    """How far downstream of the crest the footprint (thickness > edge) reaches on each side of
+    the crest's row (m; cell centres): the two horns, measured independently of the model's own
+    planform diagnostic."""
+    top = np.unravel_index(np.argmax(thickness), thickness.shape)
+    ahead = (np.arange(thickness.shape[1]) - top[1]) * dx
+    reach = np.where(thickness > edge, ahead[None, :], -np.inf).max(axis=1)
+    return float(reach[:top[0]].max(initial=0.0)), float(reach[top[0] + 1:].max(initial=0.0))
+
+
 def classify_record(ds, k, dx, bed_width):
     """(barchan?, its numbers) for record k of an output."""
     thickness = ds["h"][k, :, :] - ds["h_floor"][:, :]
@@ -115,10 +127,11 @@ def classify_record(ds, k, dx, bed_width):
     lee = row[top:]
     lee_slope = float(np.degrees(np.arctan(np.max(-np.diff(lee)) / dx))) if lee.size > 1 else 0.0
     length, stoss = float(ds["dune_length"][k]), float(ds["stoss_length"][k])
-    horn, width = float(ds["horn_length"][k]), float(ds["dune_width"][k])
+    left, right = horn_reaches(thickness, dx, EDGE_HEIGHT)
     lee_length = length - stoss
-    numbers = {"lee_slope_deg": lee_slope, "horn_over_lee": horn / lee_length
-               if lee_length > 0 else math.nan, "width_fraction": width / bed_width,
+    numbers = {"lee_slope_deg": lee_slope, "horn_over_lee": min(left, right) / lee_length
+               if lee_length > 0 else math.nan,
+               "width_fraction": float(ds["dune_width"][k]) / bed_width,
                "length": length, "height": float(ds["crest_height"][k])}
     barchan = (length > 0 and lee_slope >= SEPARATION_ANGLE_DEG
                and numbers["horn_over_lee"] >= HORN_OVER_LEE
@@ -136,16 +149,29 @@ def classify(path, u_star):
         records = [classify_record(ds, k, dx, bed_width) for k in range(len(t))]
         volume = ds["sand_volume"][:]
     flags = [b for b, _ in records]
-    result = {"verdict": "spread", "formed_s": math.nan, "tc_s": math.nan, "kept_tc": 0.0,
+    result = {"verdict": "spread", "lost_by": "", "formed_s": math.nan, "tc_s": math.nan, "kept_tc": 0.0,
               "sand_left": float(volume[-1] / volume[0]), "end_s": float(t[-1])}
     if not any(flags):
         return result
     first = flags.index(True)
     tc = flume.time_scale_tc(records[first][1]["length"], DENSITY_RATIO, DIAMETER, u_star,
                              U_THRESHOLD_TC)
-    kept_until = next((t[k] for k in range(first, len(t)) if not flags[k]), None)
+    # lost at the first of two failing records in a row: a single record can miss the slip
+    # face by a fraction of a degree (a lee of a few cells)
+    kept_until = next((t[k] for k in range(first, len(t) - 1)
+                       if not flags[k] and not flags[k + 1]), None)
+    if kept_until is None and not flags[-1]:
+        kept_until = t[-1]
     kept = ((kept_until if kept_until is not None else t[-1]) - t[first]) / tc
     result.update(formed_s=float(t[first]), tc_s=tc, kept_tc=float(kept))
+    if kept_until is not None:
+        lost = records[int(np.searchsorted(t, kept_until))][1]
+        result["lost_by"] = "+".join(
+            name for name, failed in (
+                ("slip face", not lost["lee_slope_deg"] >= SEPARATION_ANGLE_DEG),
+                ("horns", not lost["horn_over_lee"] >= HORN_OVER_LEE),
+                ("merged", not lost["width_fraction"] < ISOLATED_WIDTH),
+                ("gone", not lost["length"] > 0)) if failed)
     if kept >= KEEP_TC:
         result["verdict"] = "barchan"
     elif kept_until is None:
@@ -158,7 +184,7 @@ def classify(path, u_star):
 
 
 COLUMNS = ["fidelity", "law", "size", "cone_diameter_Lsat", "u_star", "u_star_over_u_t",
-           "verdict", "formed_s", "tc_s", "kept_tc", "sand_left", "end_s", "wall_s"]
+           "verdict", "lost_by", "formed_s", "tc_s", "kept_tc", "sand_left", "end_s", "wall_s"]
 
 
 def row_of(member, result, wall):
@@ -220,13 +246,13 @@ def section(rows, command):
              f"{2 * CONE_RADIUS / SATURATION_LENGTH:.1f} F L_sat), u_t = {u_threshold():.4f} m/s "
              f"(θ_t = {THRESHOLD_SHIELDS}), every run {DURATION_TC:g} t_c of its cone.\n",
              f"Reproduce: `{command}`\n", "![minimal barchan](figures/minimal_barchan.png)\n",
-             "| fidelity | coupling | F | cone / L_sat | u* (m/s) | u*/u_t | verdict | formed (s) "
-             "| t_c (s) | kept (t_c) | sand left | wall (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| fidelity | coupling | F | cone / L_sat | u* (m/s) | u*/u_t | verdict | lost by | "
+             "formed (s) | t_c (s) | kept (t_c) | sand left | wall (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append("| " + " | ".join(fmt(r[k]) for k in (
             "fidelity", "law", "size", "cone_diameter_Lsat", "u_star", "u_star_over_u_t",
-            "verdict", "formed_s", "tc_s", "kept_tc", "sand_left", "wall_s")) + " |")
+            "verdict", "lost_by", "formed_s", "tc_s", "kept_tc", "sand_left", "wall_s")) + " |")
     with open(SECTION, "w") as f:
         f.write("\n".join(lines) + "\n")
 

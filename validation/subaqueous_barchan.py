@@ -1,0 +1,200 @@
+#!/usr/bin/python3
+"""The subaqueous barchan through its reversal, and its central slice against a 2D dune: the
+scene pair of configs/barchan/ (SCENE_3D, the smallest cone of scene 2's sand that the model
+makes a lasting barchan of, and SCENE_2D, a 2D heap of the cone's central section) run in the
+three fidelities that `dunes compare SCENE_2D SCENE_3D` runs (2D profile, sliced 3D, full 3D).
+Writes validation/subaqueous_barchan.md (a section of the report), the figures
+validation/figures/subaqueous_*.png, and the outputs out/subaqueous/{2d,sliced,full}.nc.
+
+Per 3D run and moving phase: the horn length over L_drag against t/t_c, the time at which the
+old horns are gone in the reversal (neither horn reaches further ahead of the crest, in the old
+flow's direction, than the central slice's old lee: minimal_barchan.horn_reaches), the central
+slice's Z/L and L_stoss/L, its never-eroded fraction and the rate at which sand leaves the bed.
+The table: T_dev/t_c, T_rev/t_c and T_rev/T_dev of the 2D dune, of the central slice and from
+the horns, and the cost of each fidelity.
+
+Usage: /usr/bin/python3 validation/subaqueous_barchan.py [--fidelities 2d,sliced,full]
+           [--dunes PATH] [--skip-runs]
+"""
+import argparse
+import math
+import os
+import subprocess
+import sys
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import netCDF4  # noqa: E402
+import numpy as np  # noqa: E402
+
+import flume  # noqa: E402
+import minimal_barchan  # noqa: E402
+
+SCENE_3D = os.path.join(flume.ROOT, "configs", "barchan", "subaqueous_barchan.toml")
+SCENE_2D = os.path.join(flume.ROOT, "configs", "barchan", "subaqueous_barchan_2d.toml")
+OUT_DIR = os.path.join(flume.ROOT, "out", "subaqueous")
+SECTION = os.path.join(flume.ROOT, "validation", "subaqueous_barchan.md")
+FIGURES = os.path.join(flume.ROOT, "validation", "figures")
+RUNS = {"2d": (SCENE_2D, []), "sliced": (SCENE_3D, []),
+        "full": (SCENE_3D, ["slices.shear=full"])}
+DRAG_LENGTH = minimal_barchan.DENSITY_RATIO * minimal_barchan.DIAMETER  # m
+
+
+def run(dunes, name):
+    scene, overrides = RUNS[name]
+    out = os.path.join(OUT_DIR, f"{name}.nc")
+    cmd = [dunes, "run", scene, "-q", "--overwrite", "-o", out]
+    for s in overrides:
+        cmd += ["--set", s]
+    start = time.monotonic()
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"{name}: {done.stderr.strip()}")
+    wall = time.monotonic() - start
+    with open(out + ".wall", "w") as f:
+        f.write(f"{wall:.1f}\n")
+    return wall
+
+
+def wall_of(name):
+    try:
+        with open(os.path.join(OUT_DIR, f"{name}.nc.wall")) as f:
+            return float(f.read())
+    except (OSError, ValueError):
+        return math.nan
+
+
+def old_horns_gone(ds, k_phase, records):
+    """Time (s since the phase began) of the first record of a reversed phase at which neither
+    old horn reaches further ahead of the crest, along the old flow, than the central slice's
+    old lee toe; nan if they never go."""
+    x = ds["x"][:]
+    dx = float(x[1] - x[0])
+    start = flume.attribute(ds, f"phase{k_phase}_start")
+    old = -int(flume.attribute(ds, f"phase{k_phase}_direction"))
+    for k in records:
+        thickness = ds["h"][k, :, :] - ds["h_floor"][:, :]
+        if old < 0:
+            thickness = thickness[:, ::-1]
+        left, right = minimal_barchan.horn_reaches(thickness, dx, minimal_barchan.EDGE_HEIGHT)
+        row = thickness[int(np.argmax(thickness.max(axis=1)))]
+        top = int(np.argmax(row))
+        beyond = np.nonzero(row[top:] <= minimal_barchan.EDGE_HEIGHT)[0]
+        lee = (beyond[0] if beyond.size else row.size - top) * dx
+        if max(left, right) <= lee:
+            return float(ds["time"][k]) - start
+    return math.nan
+
+
+def phase_numbers(path):
+    """Per moving phase of a run: its times and shape, the sand's loss and (3D) the horns."""
+    out = []
+    with netCDF4.Dataset(path) as ds:
+        ds.set_auto_mask(False)
+        sliced = "horn_length" in ds.variables
+        phases = flume.moving_phases(ds)
+        for n, k in enumerate(phases):
+            a = lambda name: flume.attribute(ds, f"phase{k}_{name}")
+            recs = flume.phase_records(ds, k)
+            t = ds["time"][recs]
+            sand_out = ds["sand_out"][recs]
+            volume0 = float(ds["sand_volume"][recs[0]])
+            duration = float(t[-1] - t[0])
+            row = {"phase": k, "T": a("development_time"), "t_c": a("t_c"),
+                   "Z_over_L": a("Z_over_L"), "Lstoss_over_L": a("Lstoss_over_L"),
+                   "never_eroded": a("static_fraction_never_eroded"),
+                   "loss_per_tc": (float(sand_out[-1] - sand_out[0]) / volume0 * a("t_c")
+                                   / duration) if duration > 0 and volume0 > 0 else math.nan,
+                   "T_horns": a("development_time_horns") if sliced else math.nan,
+                   "horns_gone": old_horns_gone(ds, k, recs) if sliced and n > 0 else math.nan,
+                   "series": {"t": (t - t[0]) / a("t_c"),
+                              "horn": ds["horn_length_over_Ldrag"][recs] if sliced else None,
+                              "Z_over_L": ds["Z_over_L"][recs],
+                              "Lstoss_over_L": ds["Lstoss_over_L"][recs]}}
+            out.append(row)
+    return out
+
+
+def figure(results):
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
+    for name, phases in results.items():
+        for n, p in enumerate(phases):
+            s = p["series"]
+            label = f"{name}, {'development' if n == 0 else 'reversal'}"
+            ls = "-" if n == 0 else "--"
+            if s["horn"] is not None:
+                axes[0].plot(s["t"], s["horn"], ls, label=label)
+            axes[1].plot(s["t"], s["Z_over_L"], ls, label=label)
+            axes[2].plot(s["t"], s["Lstoss_over_L"], ls, label=label)
+    for ax, title in zip(axes, ("horn length / L_drag", "Z/L (2D dune, central slice)",
+                                "L_stoss/L")):
+        ax.set_xlabel("t/t_c since the phase began")
+        ax.set_title(title, fontsize=10)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    os.makedirs(FIGURES, exist_ok=True)
+    fig.savefig(os.path.join(FIGURES, "subaqueous_series.png"), dpi=120)
+
+
+def fmt(v):
+    return "–" if isinstance(v, float) and not math.isfinite(v) else (
+        f"{v:.3g}" if isinstance(v, float) else str(v))
+
+
+def section(results, command):
+    lines = ["## The subaqueous barchan and its 2D counterpart\n",
+             f"Scenes: `{os.path.relpath(SCENE_3D, flume.ROOT)}` (sliced and full 3D) and "
+             f"`{os.path.relpath(SCENE_2D, flume.ROOT)}` (2D); `dunes compare "
+             f"{os.path.relpath(SCENE_2D, flume.ROOT)} {os.path.relpath(SCENE_3D, flume.ROOT)}` "
+             "runs the same three. T over the phase's t_c (of the 2D dune or the central slice: "
+             "physics.md §8.3), from the horn length for the 3D runs; the old horns are gone "
+             "when neither reaches beyond the central slice's old lee toe; sand loss per t_c as "
+             "a fraction of the sand at the phase's start.\n",
+             f"Reproduce: `{command}`\n",
+             "| fidelity | T_dev/t_c | T_rev/t_c | T_rev/T_dev | horns: T_dev/t_c | T_rev/t_c | "
+             "T_rev/T_dev | old horns gone (t_c) | wall (s) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for name, phases in results.items():
+        if len(phases) < 2:
+            continue
+        d, r = phases[0], phases[1]
+        lines.append("| " + " | ".join(fmt(v) for v in (
+            name, d["T"] / d["t_c"], r["T"] / r["t_c"], r["T"] / d["T"],
+            d["T_horns"] / d["t_c"], r["T_horns"] / r["t_c"], r["T_horns"] / d["T_horns"],
+            r["horns_gone"] / r["t_c"], wall_of(name))) + " |")
+    lines += ["", "| fidelity | phase | t_c (s) | Z/L | L_stoss/L | never eroded | "
+              "sand lost per t_c |", "|---|---|---|---|---|---|---|"]
+    for name, phases in results.items():
+        for p in phases:
+            lines.append("| " + " | ".join(fmt(v) for v in (
+                name, p["phase"], p["t_c"], p["Z_over_L"], p["Lstoss_over_L"],
+                p["never_eroded"], p["loss_per_tc"])) + " |")
+    lines.append("\n![series](figures/subaqueous_series.png)\n")
+    with open(SECTION, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--fidelities", default="2d,sliced,full")
+    ap.add_argument("--dunes", default=flume.DEFAULT_DUNES)
+    ap.add_argument("--skip-runs", action="store_true")
+    a = ap.parse_args()
+    names = a.fidelities.split(",")
+    os.makedirs(OUT_DIR, exist_ok=True)
+    if not a.skip_runs:
+        for name in names:
+            print(f"{name}: {run(a.dunes, name):.0f} s", flush=True)
+    results = {n: phase_numbers(os.path.join(OUT_DIR, f"{n}.nc")) for n in names
+               if os.path.exists(os.path.join(OUT_DIR, f"{n}.nc"))}
+    figure(results)
+    section(results, "/usr/bin/python3 validation/subaqueous_barchan.py " + " ".join(sys.argv[1:]))
+    print(open(SECTION).read())
+
+
+if __name__ == "__main__":
+    sys.exit(main())
