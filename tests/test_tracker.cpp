@@ -29,7 +29,7 @@ std::vector<double> dune_at(double xc) {
 }
 
 TrackerSettings settings() {
-  return {1.15e-3, 1.0, 0.02, 2.5, 1.15e-3, 0.007};
+  return {1.15e-3, 1.0, 0.02, 2.5, 1.15e-3, 0.007, true};
 }
 } // namespace
 
@@ -76,32 +76,54 @@ TEST(Tracker, ReversedPhaseMeasuresTheStossOnTheOtherSide) {
   EXPECT_EQ(s.displacement, 0.0);
 }
 
-TEST(Tracker, ADuneLosingItsSandIsNotSteadyEvenAtAFixedShape) {
-  // A dune shrinking at a fixed shape: Z/L and L_stoss/L stay constant while its t_c, hence the
-  // steady window, shrinks with it. Its sand is not steady, so neither is the dune.
+namespace {
+// The ring's dune shrunk about x = 1 m at a fixed shape: h(x) -> scale h(1 + (x - 1) / scale).
+std::vector<double> shrunk(double scale) {
+  const std::vector<double> h = dune_at(1.0);
+  std::vector<double> out(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = 1.0 + ((static_cast<double>(i) + 0.5) * dx - 1.0) / scale;
+    const long k = std::lround(x / dx - 0.5);
+    if (k >= 0 && k < static_cast<long>(n))
+      out[i] = scale * h[static_cast<std::size_t>(k)];
+  }
+  return out;
+}
+
+// Follows a dune that shrinks as exp(-rate t) for `samples` seconds, one sample a second.
+PhaseSummary follow_shrinking_dune(const TrackerSettings& s, double rate, int samples) {
   const Grid1D grid(n, P, Boundary::periodic);
   const std::vector<double> floor(n, 0.0);
-  auto shrunk = [](double scale) { // h(x) -> scale h(1 + (x - 1) / scale)
-    const std::vector<double> h = dune_at(1.0);
-    std::vector<double> out(n, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double x = 1.0 + ((static_cast<double>(i) + 0.5) * dx - 1.0) / scale;
-      const long k = std::lround(x / dx - 0.5);
-      if (k >= 0 && k < static_cast<long>(n))
-        out[i] = scale * h[static_cast<std::size_t>(k)];
-    }
-    return out;
-  };
-  DuneTracker tracker(grid, floor, settings());
+  DuneTracker tracker(grid, floor, s);
   tracker.begin_phase(0.0, shrunk(1.0), Flow{0.103, 1}, 1, 0);
-  for (int k = 1; k <= 200; ++k) {
-    const auto h = shrunk(std::exp(-0.01 * k)); // 0.3 m -> 0.04 m long
+  for (int k = 1; k <= samples; ++k) {
+    const auto h = shrunk(std::exp(-rate * k));
     tracker.after_step(h);
     tracker.sample(k * 1.0, h, 1);
     EXPECT_NEAR(tracker.samples().back().Lstoss_over_L, 0.8, 0.03);
   }
-  EXPECT_NEAR(tracker.samples().back().sand, 0.5 * 0.3 * 0.03 * std::exp(-4.0), 2e-6);
-  EXPECT_FALSE(tracker.end_phase(200.0).steady);
+  // area ~ scale^2
+  EXPECT_NEAR(tracker.samples().back().sand, 0.5 * 0.3 * 0.03 * std::exp(-2 * rate * samples),
+              2e-6);
+  return tracker.end_phase(samples * 1.0);
+}
+} // namespace
+
+TEST(Tracker, ADuneLosingItsSandIsNotSteadyEvenAtAFixedShape) {
+  // Z/L and L_stoss/L stay constant while its t_c, hence the steady window, shrinks with it
+  // (0.3 m -> 0.04 m long). Its sand is not steady, so neither is the dune.
+  EXPECT_FALSE(follow_shrinking_dune(settings(), 0.01, 200).steady);
+}
+
+TEST(Tracker, WithoutTheSandInTheCriterionADuneShrinkingAtAFixedShapeIsSteady) {
+  // diagnostics.steady_sand = false: an open bed's barchan that loses sand at a steady shape.
+  TrackerSettings s = settings();
+  s.steady_sand = false;
+  const PhaseSummary p = follow_shrinking_dune(s, 0.002, 200); // 0.3 m -> 0.2 m long
+  EXPECT_TRUE(p.steady);
+  EXPECT_LT(p.development_time, 50.0);
+  // The same dune with its sand in the criterion is not.
+  EXPECT_FALSE(follow_shrinking_dune(settings(), 0.002, 200).steady);
 }
 
 TEST(Tracker, NoDuneIsNeverSteady) {

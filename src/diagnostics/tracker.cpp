@@ -91,7 +91,7 @@ const DuneSample& DuneTracker::sample(double time, std::span<const double> h, in
 
 std::optional<Plateau> DuneTracker::plateau() const {
   std::vector<double> times;
-  std::vector<std::vector<double>> series(3);
+  std::vector<std::vector<double>> series(settings_.steady_sand ? 3 : 2);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t k = phase_first_sample_; k < samples_.size(); ++k) {
     const DuneSample& s = samples_[k];
@@ -99,8 +99,11 @@ std::optional<Plateau> DuneTracker::plateau() const {
     series[0].push_back(s.shape.found ? s.Z_over_L : nan); // no dune: never steady
     series[1].push_back(s.shape.found ? s.Lstoss_over_L : nan);
     // A dune losing its sand may keep its shape while it shrinks, and its window (t_c of its
-    // length) with it: its sand must be steady too. On a ring this always holds.
-    series[2].push_back(s.sand);
+    // length) with it: by default its sand must be steady too (on a ring this always holds).
+    // A scene of a dune that loses sand by design (an open bed without influx) may judge the
+    // shape alone.
+    if (settings_.steady_sand)
+      series[2].push_back(s.sand);
   }
   if (times.empty() || !std::isfinite(samples_.back().t_c))
     return std::nullopt;

@@ -400,6 +400,10 @@ std::vector<ParamSpec> build_table() {
     real("diagnostics", "steady_tolerance", "1", positive(1.0),
          "relative half-width of the band of the steady criterion", "§8.3",
          [](SceneParams& p) -> double& { return p.diagnostics.steady_tolerance; }),
+    boolean("diagnostics", "steady_sand",
+            "the followed sand must stay in its band too; false: a dune that loses sand at a "
+            "steady shape (an open bed without influx) is steady when Z/L and L_stoss/L are",
+            "§8.3", [](SceneParams& p) -> bool& { return p.diagnostics.steady_sand; }),
     real("diagnostics", "every", "s", positive(1e12),
          "simulated time between diagnostic samples", "",
          [](SceneParams& p) -> double& { return p.diagnostics.every; }),

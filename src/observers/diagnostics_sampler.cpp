@@ -11,7 +11,8 @@ TrackerSettings tracker_settings(const SceneParams& p) {
           p.diagnostics.steady_tolerance,
           m.grains.density / m.flow.density,
           m.grains.diameter,
-          m.flow.u_threshold_tc};
+          m.flow.u_threshold_tc,
+          p.diagnostics.steady_sand};
 }
 
 namespace {

@@ -22,6 +22,7 @@ struct TrackerSettings {
   double density_ratio;    // s
   double diameter;         // d (m)
   double u_threshold_tc;   // u_th of t_c (m/s)
+  bool steady_sand;        // the followed sand is part of the steady criterion
 };
 
 struct DuneSample {
