@@ -107,6 +107,7 @@ add_library(dunes_app
   src/io/param_table.cpp
   src/io/scene.cpp
   src/io/netcdf.cpp
+  src/io/files.cpp
   src/io/checkpoint.cpp
   src/io/output.cpp
   src/io/profile_reader.cpp

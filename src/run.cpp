@@ -9,6 +9,7 @@
 #include "dunes/base/frame.hpp"
 #include "dunes/diagnostics/timescale.hpp"
 #include "dunes/io/checkpoint.hpp"
+#include "dunes/io/files.hpp"
 #include "dunes/io/output.hpp"
 #include "dunes/io/profile_reader.hpp"
 #include "dunes/observers/checkpointer.hpp"
@@ -146,6 +147,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   summary.output_path = options.output_path.empty() ? p.output.file : options.output_path;
   summary.initial_volume = sand_volume(bed.h, bed.floor, grid.dx * model.slice_width());
   const std::string checkpoint = checkpoint_path(p, summary.output_path);
+  check_run_files(
+      scene, {summary.output_path, options.output_path.empty() ? "output.file" : "-o", checkpoint,
+              p.output.checkpoint_file.empty() ? "checkpoint" : "output.checkpoint_file",
+              options.restart, options.overwrite || !options.restart.empty()});
   std::optional<Archive> restart = restart_of(scene, options, checkpoint);
   OutputWriter output(summary.output_path, grid, bed.floor, scene,
                       {options.command_line, options.overwrite, restart.has_value(),
@@ -189,7 +194,15 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   Progress progress(planned_duration(schedule), stderr);
   if (options.progress)
     sim.every_wall(p.output.progress_every, [&progress](Simulation& s) { progress.update(s); });
-  sim.run();
+  try {
+    sim.run();
+  } catch (const nc::WriteError&) {
+    throw;
+  } catch (...) { // the guard's final record is in the output: it must be closed whole
+    output.close();
+    throw;
+  }
+  output.close();
   if (options.progress)
     progress.finish(sim);
 

@@ -94,7 +94,9 @@ TEST(Cli, RunWritesOutputAndNeverOverwritesSilently) {
   const auto size = fs::file_size(out);
   r = run("run " + scene.string() + " -q -o " + out.string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("File exists"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(out.string() + "\": exists; use --overwrite to replace it"),
+            std::string::npos)
+      << r.output;
   EXPECT_EQ(fs::file_size(out), size);
   r = run("run " + scene.string() + " -q --overwrite -o " + out.string());
   EXPECT_EQ(r.status, 0) << r.output;
@@ -339,4 +341,129 @@ TEST(Cli, TheGuardExitsWithStatusFourAndKeepsTheLastGoodState) {
   EXPECT_EQ(more.status, 0) << more.output;
   EXPECT_EQ(summary_lines(more.output), summary_lines(uninterrupted.output));
   EXPECT_EQ(dunes::test::bitwise_difference(whole.string(), out.string()), "");
+}
+
+namespace {
+
+// A run of `tiny` with `args`, whose output and checkpoint go to scratch()/`name`.nc(.ckpt).
+dunes::test::CliResult run_tiny(const std::string& name, const std::string& args) {
+  return run("run " + write_scene(name + ".toml", tiny).string() + " -q " + args);
+}
+
+} // namespace
+
+TEST(Cli, ACheckpointPathThatIsTheOutputTheSceneTheInitialFileOrADirectoryIsRefused) {
+  const fs::path out = scratch() / "refused.nc";
+  const fs::path scene = write_scene("refused.toml", tiny);
+  auto r = run("run " + scene.string() + " -q --overwrite -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto size = fs::file_size(out);
+  const std::string scene_text = dunes::test::read_file(scene);
+  const std::string args = "run " + scene.string() + " -q --overwrite -o " + out.string();
+  // The output itself (also named another way), the scene, a directory.
+  for (const std::string& named :
+       {out.string(), (scratch() / "." / "refused.nc").string(), scene.string()}) {
+    r = run(args + " --set output.checkpoint_every=0.5 --set output.checkpoint_file='\"" + named +
+            "\"'");
+    EXPECT_EQ(r.status, 2) << named << ": " << r.output;
+    EXPECT_NE(r.output.find("output.checkpoint_file = \"" + named + "\": is "), std::string::npos)
+        << r.output;
+  }
+  r = run(args + " --set output.checkpoint_file='\"" + scratch().string() + "\"'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("is a directory"), std::string::npos) << r.output;
+  EXPECT_EQ(fs::file_size(out), size); // the records are all there
+  EXPECT_EQ(dunes::test::read_file(scene), scene_text);
+  // The initial file a scene starts from.
+  const fs::path next = write_scene("refused_next.toml",
+                                    "[grid]\nnx = 128\nlength = 1.0\n[initial]\nshape = \"file\"\n"
+                                    "file = \"refused.nc\"\n[time]\nduration = 1\n[output]\n"
+                                    "checkpoint_file = \"" +
+                                        out.string() + "\"\n");
+  r = run("run " + next.string() + " -q --overwrite -o " + (scratch() / "other.nc").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("is initial.file"), std::string::npos) << r.output;
+  EXPECT_EQ(fs::file_size(out), size);
+}
+
+TEST(Cli, AnOutputThatIsTheSceneOrTheInitialFileIsRefusedEvenWithOverwrite) {
+  const fs::path scene = write_scene("self.toml", tiny);
+  const std::string scene_text = dunes::test::read_file(scene);
+  auto r = run("run " + scene.string() + " -q --overwrite -o " + scene.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("-o = \"" + scene.string() + "\": is the scene"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(dunes::test::read_file(scene), scene_text);
+  const fs::path first = scratch() / "self_first.nc";
+  ASSERT_EQ(run_tiny("self_first", "--overwrite -o " + first.string()).status, 0);
+  const auto size = fs::file_size(first);
+  const fs::path next =
+      write_scene("self_next.toml", "[grid]\nnx = 128\nlength = 1.0\n[initial]\nshape = \"file\"\n"
+                                    "file = \"self_first.nc\"\n[time]\nduration = 1\n");
+  r = run("run " + next.string() + " -q --overwrite -o " + first.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("is initial.file"), std::string::npos) << r.output;
+  EXPECT_EQ(fs::file_size(first), size);
+}
+
+TEST(Cli, TheOutputsFolderIsCreatedAndFileErrorsAreWordedForPeople) {
+  const fs::path folder = scratch() / "made" / "for" / "it";
+  fs::remove_all(scratch() / "made");
+  auto r = run_tiny("made", "-o " + (folder / "out.nc").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(folder / "out.nc"));
+  // A checkpoint in a folder of its own is created with it, before the run.
+  r = run_tiny("made", "--overwrite -o " + (folder / "out.nc").string() +
+                           " --set output.checkpoint_every=1 --set output.checkpoint_file='\"" +
+                           (folder / "ckpt" / "c.ckpt").string() + "\"'");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(folder / "ckpt" / "c.ckpt"));
+  // Empty names.
+  r = run_tiny("made", "-o ''");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("-o: the file name is empty"), std::string::npos) << r.output;
+  r = run_tiny("made", "--set output.file='\"\"'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("output.file: the file name is empty"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("Malformed"), std::string::npos) << r.output;
+  // A folder where a file is.
+  r = run_tiny("made", "-o " + (folder / "out.nc" / "x.nc").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("out.nc is not a directory"), std::string::npos) << r.output;
+  // A name of 100 000 characters is refused in a message of a few hundred.
+  r = run_tiny("made", "-o " + std::string(100000, 'a'));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("the name is 100000 characters long"), std::string::npos)
+      << r.output.substr(0, 1000);
+  EXPECT_LT(r.output.size(), 1000u);
+}
+
+TEST(Cli, TheFilesOfARunOnAReadOnlyFileSystemAreRefusedBeforeTheRun) {
+  if (std::system("unshare -rm true > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no mount namespace here";
+  const fs::path folder = scratch() / "read_only";
+  fs::create_directories(folder);
+  const fs::path scene = write_scene("ro.toml", tiny);
+  // The checkpoint's folder is read-only (a bind mount of its own): found before the run, not at
+  // the first checkpoint.
+  const fs::path script = dunes::test::write_file(
+      scratch() / "ro.sh",
+      "mount --bind " + folder.string() + " " + folder.string() + " && mount -o remount,bind,ro " +
+          folder.string() + " " + folder.string() + " || exit 99\n" + DUNES_CLI + " run " +
+          scene.string() + " -q --overwrite -o " + (scratch() / "ro.nc").string() +
+          " --set output.checkpoint_every=1 --set output.checkpoint_file='\"" +
+          (folder / "c.ckpt").string() + "\"' 2>&1\necho status=$?\n");
+  FILE* pipe = popen(("unshare -rm sh " + script.string() + " 2>&1").c_str(), "r");
+  std::string text;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe))
+    text += buffer;
+  if (pclose(pipe) == 99 << 8)
+    GTEST_SKIP() << "no read-only bind mount here: " << text;
+  EXPECT_NE(text.find("status=2"), std::string::npos) << text;
+  EXPECT_NE(text.find("cannot write in the folder " + folder.string() + ": the folder " +
+                      folder.string() + " is on a read-only file system"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("run finished"), std::string::npos) << text;
 }

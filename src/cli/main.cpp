@@ -93,7 +93,8 @@ int main(int argc, char** argv) {
 
   auto* run = app.add_subcommand("run", "run a scene and write its netCDF output");
   run->add_option("scene", scene_path, "scene file (TOML)")->required();
-  run->add_option("-o,--output", output_path, "output file (default: the scene's output.file)");
+  auto* output_option =
+      run->add_option("-o,--output", output_path, "output file (default: the scene's output.file)");
   run->add_option("--set", overrides, "override a parameter: section.key=value (repeatable)");
   run->add_flag("--overwrite", overwrite, "replace an existing output file");
   run->add_flag("-q,--quiet", quiet, "no progress lines");
@@ -132,6 +133,8 @@ int main(int argc, char** argv) {
       std::cout << dunes::describe_scene(scene);
       return 0;
     }
+    if (output_option->count() > 0 && output_path.empty())
+      throw dunes::SceneError("-o: the file name is empty");
     std::signal(SIGINT, on_stop_signal);
     std::signal(SIGTERM, on_stop_signal);
     dunes::RunOptions options{output_path, overwrite, joined(argc, argv), !quiet, &stop_signal};
@@ -150,6 +153,9 @@ int main(int argc, char** argv) {
   } catch (const dunes::SceneError& e) {
     std::fprintf(stderr, "dunes: error: %s\n", e.what());
     return exit_bad_input;
+  } catch (const dunes::nc::WriteError& e) { // a file could not take the run's data
+    std::fprintf(stderr, "dunes: the run failed: %s\n", e.what());
+    return exit_run_failed;
   } catch (const dunes::nc::Error& e) {
     std::fprintf(stderr, "dunes: error: %s\n", e.what());
     return exit_bad_input;

@@ -1,14 +1,13 @@
 #include "dunes/io/checkpoint.hpp"
 
-#include <fcntl.h>
 #include <netcdf.h>
-#include <unistd.h>
 
 #include <array>
 #include <filesystem>
 #include <sstream>
 
 #include "dunes/app/version.hpp"
+#include "dunes/io/files.hpp"
 #include "dunes/io/netcdf.hpp"
 
 namespace dunes {
@@ -25,15 +24,6 @@ bool leaves_trajectory(const std::string& key) {
     if (key == k)
       return true;
   return false;
-}
-
-// The written data reach the disk before the rename makes them the checkpoint.
-void flush_to_disk(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
 }
 } // namespace
 
@@ -69,7 +59,7 @@ void write_checkpoint(const std::string& path, const Archive& archive, const Sce
         file.write(var, start, count, values->data());
     }
   }
-  flush_to_disk(temporary);
+  flush_to_disk(temporary); // the data reach the disk before the rename makes them the checkpoint
   std::filesystem::rename(temporary, path);
 }
 

@@ -1,10 +1,41 @@
 #include "dunes/io/netcdf.hpp"
 
 #include <netcdf.h>
+#include <sys/statvfs.h>
+
+#include <cerrno>
+#include <filesystem>
+
+#include "dunes/io/files.hpp"
 
 namespace dunes::nc {
 
-File::File(const std::string& path, Mode mode) : path_(path) {
+namespace {
+// Whether the file system that holds `path` has (next to) no room left: HDF5 reports a failed
+// write as its own error, without the system's reason.
+bool no_room_for(const std::string& path) {
+  std::string folder = std::filesystem::path(path).parent_path().string();
+  struct statvfs fs {};
+  if (::statvfs(folder.empty() ? "." : folder.c_str(), &fs) != 0)
+    return false;
+  return static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize) < 1024.0 * 1024.0;
+}
+} // namespace
+
+std::string problem(const std::string& path, int status) {
+  const int error = errno;
+  if (status == NC_EEXIST)
+    return "exists; use --overwrite to replace it";
+  if (status > 0) // the system's error number
+    return file_problem(path, status);
+  if (error == ENOSPC || error == EDQUOT || no_room_for(path))
+    return file_problem(path, ENOSPC);
+  return nc_strerror(status);
+}
+
+File::File(const std::string& path, Mode mode) : path_(path), writing_(mode != Mode::read) {
+  if (path.empty())
+    throw Error("the file name is empty");
   int status = NC_NOERR;
   switch (mode) {
   case Mode::create_new:
@@ -19,22 +50,37 @@ File::File(const std::string& path, Mode mode) : path_(path) {
   }
   if (status != NC_NOERR) {
     id_ = -1;
-    throw Error(path + ": " + nc_strerror(status));
+    throw Error(shown(path) + ": " + problem(path, status));
   }
 }
 
 File::~File() {
-  if (id_ >= 0)
+  if (id_ >= 0 && !failed_)
     nc_close(id_);
 }
 
-File::File(File&& other) noexcept : path_(std::move(other.path_)), id_(other.id_) {
+void File::close() {
+  const int id = id_;
+  id_ = -1;
+  if (id >= 0 && !failed_)
+    check(nc_close(id), "closing");
+}
+
+File::File(File&& other) noexcept
+    : path_(std::move(other.path_)), id_(other.id_), writing_(other.writing_),
+      failed_(other.failed_) {
   other.id_ = -1;
 }
 
 void File::check(int status, const std::string& what) const {
-  if (status != NC_NOERR)
-    throw Error(path_ + ": " + what + ": " + nc_strerror(status));
+  if (status == NC_NOERR)
+    return;
+  const std::string why = problem(path_, status); // first: it reads errno
+  const std::string message = shown(path_) + ": " + what + ": " + why;
+  if (!writing_)
+    throw Error(message);
+  failed_ = true;
+  throw WriteError(message);
 }
 
 int File::define_dimension(const std::string& name, std::size_t length) {

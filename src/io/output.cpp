@@ -17,10 +17,7 @@ namespace dunes {
 OutputWriter::OutputWriter(const std::string& path, const Grid1D& grid,
                            std::span<const double> floor, const Scene& scene, const RunInfo& info,
                            std::size_t ny, double width)
-    : path_(path),
-      file_(info.continuing ? path + ".restart.tmp" : path,
-            info.overwrite || info.continuing ? nc::Mode::overwrite : nc::Mode::create_new),
-      ny_(ny) {
+    : path_(path), beside_(path), file_(beside_.temporary(), nc::Mode::overwrite), ny_(ny) {
   const int time_dim = file_.define_dimension("time", 0);
   const int x_dim = file_.define_dimension("x", grid.nx);
   const int face_dim = file_.define_dimension("x_face", grid.nx + 1);
@@ -108,10 +105,11 @@ OutputWriter::OutputWriter(const std::string& path, const Grid1D& grid,
     file_.write(floor_var, start, n_cells, floor.data());
   }
   file_.sync();
-  if (info.continuing) {
+  if (info.continuing)
     copy_records(path, info.continued_records);
-    std::filesystem::rename(file_.path(), path); // the open file stays open under its new name
-  }
+  // The open file stays open under its new name.
+  beside_.put_in_place(info.overwrite || info.continuing ? FileBeside::Replace::unless_open
+                                                         : FileBeside::Replace::never);
 }
 
 void OutputWriter::copy_records(const std::string& from, std::size_t count) {

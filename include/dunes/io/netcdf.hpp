@@ -9,9 +9,17 @@
 
 namespace dunes::nc {
 
+// A file that cannot be opened, created or read (bad input: the CLI exits with status 2).
 class Error : public std::runtime_error {
 public:
   using std::runtime_error::runtime_error;
+};
+
+// A file being written that could not take what was written (a full disk, a lost device): the
+// run failed, not its input (the CLI exits with status 3).
+class WriteError : public Error {
+public:
+  using Error::Error;
 };
 
 enum class Mode { create_new, overwrite, read };
@@ -23,6 +31,9 @@ public:
   File(const File&) = delete;
   File& operator=(const File&) = delete;
   File(File&& other) noexcept;
+  // Closes the file now and throws WriteError if what was written did not all reach it (the
+  // destructor closes a file still open, but cannot say so).
+  void close();
 
   int id() const { return id_; }
   const std::string& path() const { return path_; }
@@ -48,13 +59,20 @@ public:
             double* data) const;
   std::string text_attribute(int var, const std::string& name) const; // "" if absent
 
-  // Checks a status code from a netCDF call.
+  // Checks a status code from a netCDF call: Error (WriteError for a file being written)
+  // naming the file, what was done and why it failed, in words for people.
   void check(int status, const std::string& what) const;
 
 private:
   std::string path_;
   int id_ = -1;
+  bool writing_ = false;
+  mutable bool failed_ = false; // a write failed: closing would flush into the failure again
 };
+
+// Why a netCDF call on `path` failed with `status`, in words for people ("exists; use
+// --overwrite to replace it", "no space left on device", ...).
+std::string problem(const std::string& path, int status);
 
 inline constexpr int global = -1; // NC_GLOBAL
 

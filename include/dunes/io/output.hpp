@@ -1,7 +1,9 @@
 #pragma once
 // The run's output: one CF-1.8 netCDF-4 file with dimensions (time, x) and (time, x_face), whose
 // variables and attributes come from the field table (fields.hpp). Each record is flushed as it
-// is written, so a run stopped midway leaves a readable file.
+// is written, so a run stopped midway leaves a readable file. The file is created beside its
+// place (io/files.hpp) and put there once it holds its coordinates (and a restart's kept
+// records): an earlier file it replaces stays whole until then.
 #include <span>
 #include <string>
 #include <string_view>
@@ -9,6 +11,7 @@
 #include <vector>
 
 #include "dunes/base/grid.hpp"
+#include "dunes/io/files.hpp"
 #include "dunes/io/netcdf.hpp"
 
 namespace dunes {
@@ -41,6 +44,8 @@ public:
   void rewrite_series(std::string_view name, std::size_t first, std::span<const double> values);
   // Adds (or replaces) a global attribute after the records began, e.g. a phase's summary.
   void put_global(const std::string& name, double value);
+  // Closes the file; throws nc::WriteError if what was written did not all reach it.
+  void close() { file_.close(); }
   std::size_t records() const { return records_; }
   const std::string& path() const { return path_; }
 
@@ -48,6 +53,7 @@ private:
   int variable(std::string_view name) const;
   void copy_records(const std::string& from, std::size_t count);
   std::string path_;
+  FileBeside beside_; // before file_: the file is closed before an unplaced one is removed
   nc::File file_;
   int time_var_ = -1;
   std::vector<std::pair<std::string, int>> vars_;
