@@ -467,3 +467,56 @@ TEST(Cli, TheFilesOfARunOnAReadOnlyFileSystemAreRefusedBeforeTheRun) {
       << text;
   EXPECT_EQ(text.find("run finished"), std::string::npos) << text;
 }
+
+namespace {
+
+// The names in the folder of `file` that begin with its name but are not it (temporary files).
+std::vector<std::string> files_beside(const fs::path& file) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(file.parent_path())) {
+    const std::string name = entry.path().filename().string();
+    if (name != file.filename().string() && name.rfind(file.filename().string(), 0) == 0 &&
+        name.find(".tmp") != std::string::npos)
+      names.push_back(name);
+  }
+  return names;
+}
+
+} // namespace
+
+TEST(Cli, OverwriteLeavesAFileOpenInAnotherProcessAsItIs) {
+  const fs::path out = scratch() / "held.nc";
+  ASSERT_EQ(run_tiny("held", "--overwrite -o " + out.string()).status, 0);
+  const std::string before = dunes::test::read_file(out);
+  {
+    const dunes::nc::File reader(out.string(), dunes::nc::Mode::read); // HDF5 locks it
+    const auto r = run_tiny("held", "--overwrite -o " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find(out.string() + ": is open in another process"), std::string::npos)
+        << r.output;
+    EXPECT_EQ(dunes::test::read_file(out), before);
+    EXPECT_EQ(reader.dimension_length("time"), 3u);
+  }
+  EXPECT_TRUE(files_beside(out).empty());
+  EXPECT_EQ(run_tiny("held", "--overwrite -o " + out.string()).status, 0);
+}
+
+TEST(Cli, ASecondRunWithOverwriteLeavesTheFileOfARunStillWritingIt) {
+  const fs::path scene = write_scene("twice.toml", long_run);
+  const fs::path out = scratch() / "twice.nc";
+  fs::remove(out);
+  fs::remove(out.string() + ".ckpt");
+  const fs::path log = scratch() / "twice.log";
+  const pid_t pid = start_run(scene.string() + " -q --overwrite -o " + out.string(), log);
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1); // to read while the run writes (it locks)
+  ASSERT_TRUE(wait_for_records(out, 2)) << dunes::test::read_file(log);
+  const auto second = run("run " + scene.string() + " -q --overwrite -o " + out.string());
+  EXPECT_EQ(second.status, 2) << second.output;
+  EXPECT_NE(second.output.find("is open in another process"), std::string::npos) << second.output;
+  kill(pid, SIGTERM);
+  EXPECT_EQ(exit_status(pid), 128 + SIGTERM) << dunes::test::read_file(log);
+  // The first run's file is whole: its records up to the stop, then a checkpoint's restart.
+  const auto times = dunes::test::read_all(out.string(), "time");
+  EXPECT_GE(times.size(), 3u);
+  EXPECT_TRUE(files_beside(out).empty());
+}
