@@ -2,6 +2,7 @@
 // same output, bit for bit, and the same summary as the run that was never stopped; a restart
 // of another scene is refused; and the guard's checkpoint holds the last good state.
 #include <gtest/gtest.h>
+#include <netcdf.h>
 
 #include <cmath>
 #include <cstring>
@@ -187,13 +188,19 @@ TEST(Checkpoint, ARestartInAStoppedPhaseMeasuresTheDuneOfTheLastMovingFlow) {
   EXPECT_EQ(stopped, 3);
 }
 
-TEST(Checkpoint, ARestartOfAnotherSceneIsRefusedButOutputKeysMayChange) {
-  const Scene scene = parse_scene(profile + two_phases, "first.toml");
-  const fs::path out = scratch() / "refused.nc";
+namespace {
+// The checkpoint of a run of `scene` into `out` stopped after t = 1 s.
+std::string checkpoint_at_one_second(const Scene& scene, const fs::path& out) {
   RunOptions o = quiet(out);
   o.stop_at = 1.0;
   run_scene(scene, o);
-  const std::string checkpoint = out.string() + ".ckpt";
+  return out.string() + ".ckpt";
+}
+} // namespace
+
+TEST(Checkpoint, ARestartOfAnotherSceneIsRefusedButOutputKeysMayChange) {
+  const Scene scene = parse_scene(profile + two_phases, "first.toml");
+  const std::string checkpoint = checkpoint_at_one_second(scene, scratch() / "refused.nc");
   // Another step control computes another run.
   const Scene other = parse_scene(profile + two_phases, "other.toml", {"time.cfl=0.5"});
   try {
@@ -232,6 +239,35 @@ TEST(Checkpoint, ACheckpointOfAnotherLayoutIsRefusedAsSuch) {
         << m;
     EXPECT_NE(m.find("cannot be continued here"), std::string::npos) << m;
   }
+}
+
+TEST(Checkpoint, ADamagedCheckpointIsRefusedOnRestart) {
+  const Scene scene = parse_scene(profile + two_phases, "damaged.toml");
+  const fs::path out = scratch() / "damaged.nc";
+  const std::string checkpoint = checkpoint_at_one_second(scene, out);
+  ASSERT_NO_THROW(read_checkpoint(checkpoint, scene));
+  {
+    // One value of the bed changes after the checkpoint was written (as a disk may change it).
+    int id = -1, var = -1;
+    ASSERT_EQ(nc_open(checkpoint.c_str(), NC_WRITE, &id), NC_NOERR);
+    ASSERT_EQ(nc_inq_varid(id, "state.h", &var), NC_NOERR);
+    const std::size_t at = 40;
+    const double zero = 0.0;
+    ASSERT_EQ(nc_put_var1_double(id, var, &at, &zero), NC_NOERR);
+    ASSERT_EQ(nc_close(id), NC_NOERR);
+  }
+  try {
+    read_checkpoint(checkpoint, scene);
+    FAIL() << "a damaged checkpoint was read";
+  } catch (const SceneError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(checkpoint + ": the checkpoint is damaged"), std::string::npos) << m;
+  }
+  RunOptions restarting = quiet(out);
+  restarting.overwrite = false;
+  restarting.restart = checkpoint;
+  EXPECT_THROW(run_scene(scene, restarting), SceneError);
+  EXPECT_EQ(test::read_all(out.string(), "time").back(), 1.0); // the output as it was
 }
 
 TEST(Checkpoint, AFreshRunNeverReplacesACheckpointSilently) {

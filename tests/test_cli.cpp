@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <signal.h>
 #include <sstream>
 #include <string>
@@ -519,4 +520,92 @@ TEST(Cli, ASecondRunWithOverwriteLeavesTheFileOfARunStillWritingIt) {
   const auto times = dunes::test::read_all(out.string(), "time");
   EXPECT_GE(times.size(), 3u);
   EXPECT_TRUE(files_beside(out).empty());
+}
+
+namespace {
+
+// Runs the shell `commands` with a file system of `size` (tmpfs) at scratch()/`name`, in a mount
+// namespace of its own; their output and "status=N" of the last command. Nothing when this
+// machine does not let a test mount one.
+std::optional<std::string> on_small_disk(const std::string& name, const std::string& size,
+                                         const std::string& commands) {
+  const fs::path dir = scratch() / name;
+  fs::create_directories(dir);
+  const fs::path script = dunes::test::write_file(
+      scratch() / (name + ".sh"), "mount -t tmpfs -o size=" + size + " tmpfs " + dir.string() +
+                                      " || exit 99\n" + commands + "\necho status=$?\n");
+  FILE* pipe = popen(("unshare -rm sh " + script.string() + " 2>&1").c_str(), "r");
+  std::string text;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe))
+    text += buffer;
+  if (pclose(pipe) != 0)
+    return std::nullopt;
+  return text;
+}
+
+// The records of an output are whole: times every `every` s and finite beds.
+void expect_whole_records(const fs::path& out, std::size_t cells, double every) {
+  const dunes::nc::File f(out.string(), dunes::nc::Mode::read);
+  const auto times = dunes::test::read_all(f, f.variable("time"));
+  const auto h = dunes::test::read_all(f, f.variable("h"));
+  ASSERT_EQ(h.size(), times.size() * cells);
+  for (std::size_t r = 0; r < times.size(); ++r)
+    EXPECT_EQ(times[r], every * static_cast<double>(r)) << r;
+  for (double v : h)
+    ASSERT_TRUE(std::isfinite(v));
+}
+
+} // namespace
+
+TEST(Cli, AFullDiskEndsTheRunWithStatusThreeAndKeepsEveryRecordBeforeIt) {
+  const fs::path scene = write_scene("full.toml", long_run);
+  const fs::path disk = scratch() / "full_disk", kept = scratch() / "full_kept.nc";
+  fs::remove(kept);
+  const auto text = on_small_disk(
+      "full_disk", "400k",
+      std::string(DUNES_CLI) + " run " + scene.string() + " -q -o " + (disk / "out.nc").string() +
+          " > " + (scratch() / "full.log").string() + " 2>&1; s=$?; ls " + disk.string() + "; cp " +
+          (disk / "out.nc").string() + " " + kept.string() + "; (exit $s)");
+  if (!text)
+    GTEST_SKIP() << "no tmpfs mount here";
+  const std::string log = dunes::test::read_file(scratch() / "full.log");
+  EXPECT_NE(text->find("status=3"), std::string::npos) << *text << log;
+  EXPECT_NE(log.find("dunes: the run failed: " + (disk / "out.nc").string() +
+                     ": flushing: no space left on device"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(text->find(".tmp"), std::string::npos) << *text; // nothing left beside it
+  expect_whole_records(kept, 256, 0.5);
+  EXPECT_GE(dunes::test::read_all(kept.string(), "time").size(), 5u);
+}
+
+TEST(Cli, AFullDiskWhileACheckpointIsWrittenKeepsTheLastOneAndARestartFinishesTheRun) {
+  std::string text_of_scene = long_run;
+  text_of_scene.insert(text_of_scene.find("[diagnostics]"), "checkpoint_every = 2\n");
+  const fs::path scene = write_scene("full_ckpt.toml", text_of_scene);
+  const fs::path disk = scratch() / "full_ckpt_disk";
+  const fs::path out = scratch() / "full_ckpt.nc", whole = scratch() / "full_ckpt_whole.nc";
+  fs::remove(out);
+  fs::remove(out.string() + ".ckpt");
+  const auto text = on_small_disk(
+      "full_ckpt_disk", "600k",
+      std::string(DUNES_CLI) + " run " + scene.string() + " -q -o " + (disk / "out.nc").string() +
+          " > " + (scratch() / "full_ckpt.log").string() + " 2>&1; s=$?; ls " + disk.string() +
+          "; cp " + (disk / "out.nc").string() + " " + out.string() + "; cp " +
+          (disk / "out.nc.ckpt").string() + " " + out.string() + ".ckpt; (exit $s)");
+  if (!text)
+    GTEST_SKIP() << "no tmpfs mount here";
+  const std::string log = dunes::test::read_file(scratch() / "full_ckpt.log");
+  EXPECT_NE(text->find("status=3"), std::string::npos) << *text << log;
+  EXPECT_NE(log.find("no space left on device"), std::string::npos) << log;
+  EXPECT_EQ(text->find(".tmp"), std::string::npos) << *text;
+  // The last whole checkpoint continues the run to the end it would have had.
+  const auto uninterrupted = run("run " + scene.string() + " -q --overwrite -o " + whole.string());
+  ASSERT_EQ(uninterrupted.status, 0) << uninterrupted.output;
+  const auto restarted = run("run " + scene.string() + " -q -o " + out.string() + " --restart " +
+                             out.string() + ".ckpt");
+  ASSERT_EQ(restarted.status, 0) << restarted.output;
+  EXPECT_EQ(summary_lines(restarted.output), summary_lines(uninterrupted.output));
+  EXPECT_EQ(dunes::test::bitwise_difference(whole.string(), out.string()), "");
 }

@@ -155,7 +155,11 @@ int main(int argc, char** argv) {
     return exit_bad_input;
   } catch (const dunes::nc::WriteError& e) { // a file could not take the run's data
     std::fprintf(stderr, "dunes: the run failed: %s\n", e.what());
-    return exit_run_failed;
+    // Without the library's exit handlers: HDF5 would flush the file that failed once more
+    // (into the full disk) and crash; what was flushed before the failure stays as it is.
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(exit_run_failed);
   } catch (const dunes::nc::Error& e) {
     std::fprintf(stderr, "dunes: error: %s\n", e.what());
     return exit_bad_input;

@@ -3,7 +3,9 @@
 #include <netcdf.h>
 
 #include <array>
-#include <filesystem>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <sstream>
 
 #include "dunes/app/version.hpp"
@@ -14,9 +16,10 @@ namespace dunes {
 
 namespace {
 // The layout of the parts; a checkpoint of another one cannot be continued (2: each observer of
-// a run keeps its own part, and the model the direction of its last moving flow).
+// a run keeps its own part, and the model the direction of its last moving flow; 3: a checksum
+// of the data, and the identifier of the run's output).
 constexpr const char* format_prefix = "dunes checkpoint ";
-constexpr const char* format_name = "dunes checkpoint 2";
+constexpr const char* format_name = "dunes checkpoint 3";
 
 bool leaves_trajectory(const std::string& key) {
   for (const char* k : {"output.file", "output.progress_every", "output.checkpoint_every",
@@ -39,14 +42,64 @@ std::string trajectory_fingerprint(const Scene& scene) {
   return out;
 }
 
+namespace {
+// A checksum of a table's names and values (FNV-1a, 64 bits), as 16 hexadecimal digits: a
+// checkpoint whose data changed after it was written does not match it.
+std::string checksum(const Archive::Table& table) {
+  std::uint64_t hash = 1469598103934665603ull;
+  auto mix = [&hash](const void* data, std::size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i)
+      hash = (hash ^ bytes[i]) * 1099511628211ull;
+  };
+  for (const auto& [name, values] : table) {
+    mix(name.data(), name.size() + 1); // with its terminating NUL, so names cannot run together
+    mix(values.data(), values.size() * sizeof(double));
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
+}
+
+// Every variable of a checkpoint file, by name.
+Archive::Table read_table(const nc::File& file) {
+  int count = 0;
+  file.check(nc_inq_nvars(file.id(), &count), "counting variables");
+  Archive::Table table;
+  for (int var = 0; var < count; ++var) {
+    std::array<char, NC_MAX_NAME + 1> name{};
+    file.check(nc_inq_varname(file.id(), var, name.data()), "variable name");
+    const auto shape = file.variable_shape(var);
+    std::vector<double> values(shape.empty() ? 1 : shape[0]);
+    const std::array<std::size_t, 1> start{0}, n{values.size()};
+    if (!values.empty())
+      file.read(var, start, n, values.data());
+    table.emplace(name.data(), std::move(values));
+  }
+  return table;
+}
+
+// Whether two tables hold the same values, bit for bit (NaNs too).
+bool same_bits(const Archive::Table& a, const Archive::Table& b) {
+  if (a.size() != b.size())
+    return false;
+  for (auto i = a.begin(), j = b.begin(); i != a.end(); ++i, ++j)
+    if (i->first != j->first || i->second.size() != j->second.size() ||
+        std::memcmp(i->second.data(), j->second.data(), i->second.size() * sizeof(double)) != 0)
+      return false;
+  return true;
+}
+} // namespace
+
 void write_checkpoint(const std::string& path, const Archive& archive, const Scene& scene) {
-  const std::string temporary = path + ".tmp";
+  FileBeside beside(path);
   {
-    nc::File file(temporary, nc::Mode::overwrite);
+    nc::File file(beside.temporary(), nc::Mode::overwrite);
     file.put_attribute(nc::global, "format", format_name);
     file.put_attribute(nc::global, "source", version_string());
     file.put_attribute(nc::global, "scene_file", scene.source);
     file.put_attribute(nc::global, "trajectory_parameters", trajectory_fingerprint(scene));
+    file.put_attribute(nc::global, "checksum", checksum(archive.table()));
     std::vector<std::pair<int, const std::vector<double>*>> vars;
     for (const auto& [name, values] : archive.table()) {
       const int dim = file.define_dimension(name + ".length", values.size());
@@ -58,9 +111,14 @@ void write_checkpoint(const std::string& path, const Archive& archive, const Sce
       if (!values->empty())
         file.write(var, start, count, values->data());
     }
+    file.close(); // a failure to write it all is an error here, not a file of zeros
   }
-  flush_to_disk(temporary); // the data reach the disk before the rename makes them the checkpoint
-  std::filesystem::rename(temporary, path);
+  flush_to_disk(beside.temporary()); // the data reach the disk before the rename
+  // Read back: only a checkpoint that holds what was written replaces the previous one.
+  if (!same_bits(read_table(nc::File(beside.temporary(), nc::Mode::read)), archive.table()))
+    throw nc::WriteError(shown(path) + ": the checkpoint read back differs from the one " +
+                         "written; the previous checkpoint is kept");
+  beside.put_in_place(FileBeside::Replace::always);
 }
 
 namespace {
@@ -106,19 +164,11 @@ Archive read_checkpoint(const std::string& path, const Scene& scene) {
                      difference +
                      "; a restart may change only output.file, output.checkpoint_file, the "
                      "progress and checkpoint intervals and time.max_steps");
-  int count = 0;
-  file.check(nc_inq_nvars(file.id(), &count), "counting variables");
-  Archive::Table table;
-  for (int var = 0; var < count; ++var) {
-    std::array<char, NC_MAX_NAME + 1> name{};
-    file.check(nc_inq_varname(file.id(), var, name.data()), "variable name");
-    const auto shape = file.variable_shape(var);
-    std::vector<double> values(shape.empty() ? 1 : shape[0]);
-    const std::array<std::size_t, 1> start{0}, n{values.size()};
-    if (!values.empty())
-      file.read(var, start, n, values.data());
-    table.emplace(name.data(), std::move(values));
-  }
+  Archive::Table table = read_table(file);
+  if (checksum(table) != file.text_attribute(nc::global, "checksum"))
+    throw SceneError(shown(path) + ": the checkpoint is damaged (its data do not match the " +
+                     "checksum written with them); it cannot be continued: restart from an " +
+                     "earlier copy, or start the run afresh");
   return Archive::loading(std::move(table), path);
 }
 

@@ -110,6 +110,7 @@ OutputWriter::OutputWriter(const std::string& path, const Grid1D& grid,
   // The open file stays open under its new name.
   beside_.put_in_place(info.overwrite || info.continuing ? FileBeside::Replace::unless_open
                                                          : FileBeside::Replace::never);
+  file_.moved_to(path);
 }
 
 void OutputWriter::copy_records(const std::string& from, std::size_t count) {

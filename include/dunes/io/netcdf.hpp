@@ -37,6 +37,8 @@ public:
 
   int id() const { return id_; }
   const std::string& path() const { return path_; }
+  // The open file was moved to `path` (its messages name it there).
+  void moved_to(std::string path) { path_ = std::move(path); }
 
   int define_dimension(const std::string& name, std::size_t length); // 0 = unlimited
   int define_variable(const std::string& name, int type, const std::vector<int>& dims);
