@@ -94,9 +94,10 @@ std::vector<Phase> phases_of(const std::vector<FlowPhaseParams>& schedule,
 // The checkpoint a run continues from, read and checked before the output is touched; none for
 // a fresh run, which refuses to replace an earlier run's checkpoint unless told to overwrite.
 std::optional<Archive> restart_of(const Scene& scene, const RunOptions& options,
-                                  const std::string& checkpoint) {
+                                  const std::string& checkpoint, std::string& run_id) {
   if (!options.restart.empty())
-    return read_checkpoint(options.restart, scene);
+    return read_checkpoint(options.restart, scene, &run_id);
+  run_id = new_run_id();
   if (!options.overwrite && std::filesystem::exists(checkpoint))
     throw SceneError(checkpoint + ": a checkpoint of an earlier run is there; --restart " +
                      checkpoint + " continues that run, --overwrite starts afresh");
@@ -151,11 +152,16 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
       scene, {summary.output_path, options.output_path.empty() ? "output.file" : "-o", checkpoint,
               p.output.checkpoint_file.empty() ? "checkpoint" : "output.checkpoint_file",
               options.restart, options.overwrite || !options.restart.empty()});
-  std::optional<Archive> restart = restart_of(scene, options, checkpoint);
+  std::string run_id;
+  std::optional<Archive> restart = restart_of(scene, options, checkpoint, run_id);
   OutputWriter output(summary.output_path, grid, bed.floor, scene,
                       {options.command_line, options.overwrite, restart.has_value(),
-                       restart ? RecordWriter::records_in(*restart) : 0},
+                       restart ? RecordWriter::records_in(*restart) : 0, run_id},
                       model.slices(), p.model.slices.width);
+  // A fresh run replaced the output: the checkpoint of the run it replaced goes with it (it would
+  // continue records that are gone).
+  if (!restart)
+    std::filesystem::remove(checkpoint);
 
   const SimulationSettings settings = simulation_settings(p, bed);
   State state;
@@ -181,7 +187,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
       summary.interrupted = true;
     }
   });
-  Checkpointer checkpoints(sim, checkpoint, scene);
+  Checkpointer checkpoints(sim, checkpoint, scene, run_id);
   checkpoints.keep(dune);
   checkpoints.keep(records);
   checkpoints.keep(book);

@@ -270,6 +270,34 @@ TEST(Checkpoint, ADamagedCheckpointIsRefusedOnRestart) {
   EXPECT_EQ(test::read_all(out.string(), "time").back(), 1.0); // the output as it was
 }
 
+TEST(Checkpoint, ARestartRefusesTheOutputOfAnotherRunAndOverwriteRemovesAStaleCheckpoint) {
+  const Scene scene = parse_scene(profile + two_phases, "spliced.toml");
+  const fs::path out = scratch() / "spliced.nc";
+  const std::string checkpoint = checkpoint_at_one_second(scene, out);
+  const fs::path saved = scratch() / "spliced_saved.ckpt";
+  fs::copy_file(checkpoint, saved, fs::copy_options::overwrite_existing);
+  // Another run replaces the output (without checkpoints of its own): the old one goes with it.
+  const Scene again = parse_scene(profile + two_phases, "spliced.toml",
+                                  {"output.checkpoint_every=0", "time.max_steps=100000"});
+  ASSERT_TRUE(fs::exists(checkpoint));
+  run_scene(again, quiet(out));
+  EXPECT_FALSE(fs::exists(checkpoint));
+  // The first run's checkpoint, put back, does not continue the second run's records.
+  fs::copy_file(saved, checkpoint);
+  const auto records = test::read_all(out.string(), "time").size();
+  RunOptions restarting = quiet(out);
+  restarting.overwrite = false;
+  restarting.restart = checkpoint;
+  try {
+    run_scene(scene, restarting);
+    FAIL() << "a restart spliced another run's records";
+  } catch (const nc::Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(out.string() + ": is the output of another run"), std::string::npos) << m;
+  }
+  EXPECT_EQ(test::read_all(out.string(), "time").size(), records);
+}
+
 TEST(Checkpoint, AFreshRunNeverReplacesACheckpointSilently) {
   const Scene scene = parse_scene(profile + "[time]\nduration = 0.5\n", "fresh.toml");
   const fs::path out = scratch() / "fresh.nc";

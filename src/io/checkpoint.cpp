@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <random>
 #include <sstream>
 
 #include "dunes/app/version.hpp"
@@ -91,7 +92,19 @@ bool same_bits(const Archive::Table& a, const Archive::Table& b) {
 }
 } // namespace
 
-void write_checkpoint(const std::string& path, const Archive& archive, const Scene& scene) {
+std::string new_run_id() {
+  std::random_device random;
+  std::string id;
+  for (int k = 0; k < 4; ++k) {
+    char hex[9];
+    std::snprintf(hex, sizeof hex, "%08x", static_cast<unsigned>(random()));
+    id += hex;
+  }
+  return id;
+}
+
+void write_checkpoint(const std::string& path, const Archive& archive, const Scene& scene,
+                      const std::string& run_id) {
   FileBeside beside(path);
   {
     nc::File file(beside.temporary(), nc::Mode::overwrite);
@@ -100,6 +113,7 @@ void write_checkpoint(const std::string& path, const Archive& archive, const Sce
     file.put_attribute(nc::global, "scene_file", scene.source);
     file.put_attribute(nc::global, "trajectory_parameters", trajectory_fingerprint(scene));
     file.put_attribute(nc::global, "checksum", checksum(archive.table()));
+    file.put_attribute(nc::global, "run_id", run_id);
     std::vector<std::pair<int, const std::vector<double>*>> vars;
     for (const auto& [name, values] : archive.table()) {
       const int dim = file.define_dimension(name + ".length", values.size());
@@ -146,7 +160,7 @@ std::string first_difference(const std::string& saved, const std::string& now) {
 }
 } // namespace
 
-Archive read_checkpoint(const std::string& path, const Scene& scene) {
+Archive read_checkpoint(const std::string& path, const Scene& scene, std::string* run_id) {
   const nc::File file(path, nc::Mode::read);
   const std::string format = file.text_attribute(nc::global, "format");
   if (format.rfind(format_prefix, 0) == 0 && format != format_name)
@@ -169,6 +183,8 @@ Archive read_checkpoint(const std::string& path, const Scene& scene) {
     throw SceneError(shown(path) + ": the checkpoint is damaged (its data do not match the " +
                      "checksum written with them); it cannot be continued: restart from an " +
                      "earlier copy, or start the run afresh");
+  if (run_id)
+    *run_id = file.text_attribute(nc::global, "run_id");
   return Archive::loading(std::move(table), path);
 }
 

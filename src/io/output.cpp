@@ -75,6 +75,7 @@ OutputWriter::OutputWriter(const std::string& path, const Grid1D& grid,
   file_.put_attribute(nc::global, "title", "dunes run of " + scene.source);
   file_.put_attribute(nc::global, "source", version_string());
   file_.put_attribute(nc::global, "command_line", info.command_line);
+  file_.put_attribute(nc::global, "run_id", info.run_id);
   file_.put_attribute(nc::global, "scene_file", scene.source);
   file_.put_attribute(nc::global, "scene_text", scene.text);
   std::string overrides;
@@ -106,15 +107,23 @@ OutputWriter::OutputWriter(const std::string& path, const Grid1D& grid,
   }
   file_.sync();
   if (info.continuing)
-    copy_records(path, info.continued_records);
+    copy_records(path, info.continued_records, info.run_id);
   // The open file stays open under its new name.
   beside_.put_in_place(info.overwrite || info.continuing ? FileBeside::Replace::unless_open
                                                          : FileBeside::Replace::never);
   file_.moved_to(path);
 }
 
-void OutputWriter::copy_records(const std::string& from, std::size_t count) {
+void OutputWriter::copy_records(const std::string& from, std::size_t count,
+                                const std::string& run_id) {
   const nc::File old(from, nc::Mode::read);
+  const std::string old_id = old.text_attribute(nc::global, "run_id");
+  if (old_id != run_id)
+    throw nc::Error(shown(from) + ": is the output of another run (" +
+                    (old_id.empty() ? std::string("without an identifier") : "run " + old_id) +
+                    ") than the checkpoint's (run " + run_id +
+                    "); a restart continues only its own run's output: give it with -o, or start "
+                    "the run afresh");
   const std::size_t held = old.dimension_length("time");
   if (held < count)
     throw nc::Error(from + ": holds " + std::to_string(held) + " records, but the checkpoint " +

@@ -5,8 +5,9 @@
 
 namespace dunes {
 
-Checkpointer::Checkpointer(Simulation& sim, std::string path, const Scene& scene)
-    : sim_(sim), path_(std::move(path)), scene_(scene) {}
+Checkpointer::Checkpointer(Simulation& sim, std::string path, const Scene& scene,
+                           std::string run_id)
+    : sim_(sim), path_(std::move(path)), scene_(scene), run_id_(std::move(run_id)) {}
 
 void Checkpointer::keep(std::string name, std::function<void(Archive&)> each) {
   parts_.emplace_back(std::move(name), std::move(each));
@@ -27,7 +28,7 @@ void Checkpointer::archive(Archive& a) {
 void Checkpointer::write() {
   Archive a = Archive::saving();
   archive(a);
-  write_checkpoint(path_, a, scene_);
+  write_checkpoint(path_, a, scene_, run_id_);
 }
 
 void Checkpointer::restore(Archive& checkpoint) {

@@ -20,11 +20,15 @@ std::string checkpoint_path(const SceneParams& p, const std::string& output_path
 // the same run (as far as both go).
 std::string trajectory_fingerprint(const Scene& scene);
 
-void write_checkpoint(const std::string& path, const Archive& archive, const Scene& scene);
+// A new identifier of a run (32 hexadecimal digits), for its output and its checkpoints.
+std::string new_run_id();
+
+void write_checkpoint(const std::string& path, const Archive& archive, const Scene& scene,
+                      const std::string& run_id = {});
 
 // The archive of the checkpoint at `path`, for a restart of `scene`: throws SceneError (naming
 // the file and the first parameter that differs) when the checkpoint is of another scene, and
-// nc::Error when the file cannot be read.
-Archive read_checkpoint(const std::string& path, const Scene& scene);
+// nc::Error when the file cannot be read. `run_id`, if given, gets the identifier of the run.
+Archive read_checkpoint(const std::string& path, const Scene& scene, std::string* run_id = nullptr);
 
 } // namespace dunes

@@ -32,6 +32,9 @@ struct RunInfo {
   // kept, the rest dropped. (The continued file is written beside it and renamed over it.)
   bool continuing = false;
   std::size_t continued_records = 0;
+  // The run's identifier, in the output and in each of its checkpoints: a restart continues only
+  // the output of the run its checkpoint is of.
+  std::string run_id = {};
 };
 
 class OutputWriter {
@@ -51,7 +54,7 @@ public:
 
 private:
   int variable(std::string_view name) const;
-  void copy_records(const std::string& from, std::size_t count);
+  void copy_records(const std::string& from, std::size_t count, const std::string& run_id);
   std::string path_;
   FileBeside beside_; // before file_: the file is closed before an unplaced one is removed
   nc::File file_;

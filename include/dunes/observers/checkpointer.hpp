@@ -17,7 +17,8 @@ struct Scene;
 
 class Checkpointer {
 public:
-  Checkpointer(Simulation& sim, std::string path, const Scene& scene);
+  // `run_id`: the identifier of the run's output (OutputWriter's RunInfo), in every checkpoint.
+  Checkpointer(Simulation& sim, std::string path, const Scene& scene, std::string run_id = {});
   Checkpointer(const Checkpointer&) = delete; // the attached callback holds `this`
   Checkpointer& operator=(const Checkpointer&) = delete;
 
@@ -39,6 +40,7 @@ private:
   Simulation& sim_;
   std::string path_;
   const Scene& scene_;
+  std::string run_id_;
   std::vector<std::pair<std::string, std::function<void(Archive&)>>> parts_;
 };
 
