@@ -609,3 +609,23 @@ TEST(Cli, AFullDiskWhileACheckpointIsWrittenKeepsTheLastOneAndARestartFinishesTh
   EXPECT_EQ(summary_lines(restarted.output), summary_lines(uninterrupted.output));
   EXPECT_EQ(dunes::test::bitwise_difference(whole.string(), out.string()), "");
 }
+
+TEST(Cli, TheGuardsMessageNeedsNoSceneFileAtTheEnd) {
+  const fs::path scene = write_scene("vanishing.toml", long_run);
+  const fs::path out = scratch() / "vanishing.nc", log = scratch() / "vanishing.log";
+  fs::remove(out);
+  const pid_t pid = start_run(
+      scene.string() + " -q --overwrite --set time.max_steps=40000 -o " + out.string(), log);
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1); // to read while the run writes
+  ASSERT_TRUE(wait_for_records(out, 2)) << dunes::test::read_file(log);
+  fs::remove(scene); // deleted during the run
+  EXPECT_EQ(exit_status(pid), 4) << dunes::test::read_file(log);
+  const std::string text = dunes::test::read_file(log);
+  EXPECT_NE(text.find("stopped by the guard: the run reached time.max_steps = 40000"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("in the last record of " + out.string() + " and in the checkpoint " +
+                      out.string() + ".ckpt"),
+            std::string::npos)
+      << text;
+}

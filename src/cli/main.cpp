@@ -124,10 +124,14 @@ int main(int argc, char** argv) {
 
   if (*sweep)
     return dunes::cli::run_sweep_command(sweep_options, argc, argv);
+  // What the guard's message names, kept from the run (the scene may be gone by then).
+  std::string run_output, run_checkpoint;
   try {
     if (*compare->app)
       return dunes::cli::run_compare_command(*compare, joined(argc, argv));
     const dunes::Scene scene = dunes::load_scene(scene_path, overrides);
+    run_output = output_path.empty() ? scene.params.output.file : output_path;
+    run_checkpoint = dunes::checkpoint_path(scene.params, run_output);
     if (*check) {
       dunes::initial_bed(scene); // reads (and checks) an initial profile file
       std::cout << dunes::describe_scene(scene);
@@ -146,7 +150,7 @@ int main(int argc, char** argv) {
                    "dunes: interrupted by signal %d at t = %g s; %s holds every record "
                    "up to then; --restart %s continues the run\n",
                    int(stop_signal), summary.end_time, summary.output_path.c_str(),
-                   dunes::checkpoint_path(scene.params, summary.output_path).c_str());
+                   run_checkpoint.c_str());
       return 128 + int(stop_signal);
     }
     return 0;
@@ -167,12 +171,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dunes: error: %s\n", e.what());
     return exit_bad_input;
   } catch (const dunes::GuardError& e) {
-    const dunes::Scene scene = dunes::load_scene(scene_path, overrides);
-    const std::string out = output_path.empty() ? scene.params.output.file : output_path;
     std::fprintf(stderr,
                  "dunes: the run was stopped by the guard: %s, in the last record of %s "
                  "and in the checkpoint %s\n",
-                 e.what(), out.c_str(), dunes::checkpoint_path(scene.params, out).c_str());
+                 e.what(), run_output.c_str(), run_checkpoint.c_str());
     return exit_guard;
   } catch (const dunes::NumericalError& e) {
     std::fprintf(stderr, "dunes: the run failed: %s\n", e.what());
