@@ -234,6 +234,11 @@ void Simulation::fire_due(bool phase_over, double slack) {
     if ((phase_over || state_.time + slack >= s.next) && s.last != state_.time) {
       s.f(*this);
       s.last = state_.time;
+      // The next time after now: a jump to the count of now, then the last few by one (a step
+      // over many intervals takes no loop of one turn each).
+      const double reached = std::floor((state_.time + slack - s.origin) / s.interval) - 1.0;
+      if (reached > static_cast<double>(s.count))
+        s.count = static_cast<long>(reached);
       while (s.next <= state_.time + slack)
         s.next = s.origin + static_cast<double>(++s.count) * s.interval;
     }

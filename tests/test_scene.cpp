@@ -139,13 +139,59 @@ TEST(SceneErrors, WrongTypesAreRefusedWithTheAllowedValues) {
   EXPECT_MENTIONS(m, "one of \"periodic\" \"open\"");
 }
 
+// A subnormal value would pass a bound of > 0 and make a loop of 1e300 turns (output.every) or
+// a run of round-off: every interval, width, length and tolerance has a lower bound that means
+// something.
+TEST(SceneErrors, SubnormalIntervalsWidthsLengthsAndTolerancesAreRefused) {
+  for (const char* key : {"grid.length",
+                          "slices.width",
+                          "grains.diameter",
+                          "flow.spin_up_time",
+                          "shear.roughness_length",
+                          "transport.saturation_length_drag",
+                          "transport.saturation_length",
+                          "transport.deposition_length_drag",
+                          "transport.floor_ramp_diameters",
+                          "time.duration",
+                          "time.cfl",
+                          "time.max_dh_diameters",
+                          "time.max_dt",
+                          "time.relative_tolerance",
+                          "time.absolute_tolerance",
+                          "initial.height",
+                          "initial.length",
+                          "initial.channel_width",
+                          "initial.radius",
+                          "initial.wavelength",
+                          "diagnostics.central_slice_diameters",
+                          "diagnostics.edge_diameters",
+                          "diagnostics.steady_window_tc",
+                          "diagnostics.steady_tolerance",
+                          "diagnostics.every",
+                          "output.every",
+                          "output.progress_every",
+                          "output.checkpoint_every",
+                          "output.checkpoint_wall_every"}) {
+    try {
+      parse_scene("", "tiny.toml", {std::string(key) + "=4.9e-324"});
+      ADD_FAILURE() << key << " = 4.9e-324 was accepted";
+    } catch (const SceneError& e) {
+      EXPECT_MENTIONS(e.what(), "out of range");
+    }
+  }
+  for (const char* key : {"duration", "end_time", "duration_tc", "max_duration"}) {
+    const std::string phase = std::string("[[flow.phase]]\n") + key + " = 1e-320\n";
+    EXPECT_THROW(parse_scene(phase, "phase.toml"), SceneError) << key;
+  }
+}
+
 TEST(SceneErrors, OutOfRangeValuesNameTheRange) {
   auto m = error_of("[grains]\npacking = 1.5\n");
   EXPECT_MENTIONS(m, "out of range");
   EXPECT_MENTIONS(m, "(0, 1]");
   m = error_of("[grid]\nlength = -6\n");
   EXPECT_MENTIONS(m, "[grid] length = -6");
-  EXPECT_MENTIONS(m, "(0,");
+  EXPECT_MENTIONS(m, "[0.001, 1000000] m");
   m = error_of("[grid]\nlength = 0\n");
   EXPECT_MENTIONS(m, "out of range");
   m = error_of("[flow]\ndirection = 2\n");

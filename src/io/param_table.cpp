@@ -24,6 +24,19 @@ Range non_negative(double max = inf) {
 Range closed(double lo, double hi) {
   return {lo, hi, false, false};
 }
+// 0 (none, or derived from other keys), or a value in [lo, hi]: a value between would be
+// meaningless (a subnormal interval would make a loop of 1e300 steps).
+Range zero_or(double lo, double hi) {
+  return {lo, hi, false, false, true};
+}
+
+// The smallest values that mean something (a value below would be round-off, or a loop without
+// end): times in s, lengths in m, and tolerances.
+constexpr double shortest_time = 1e-6;      // s of simulated time: a microsecond
+constexpr double shortest_wall_time = 1e-3; // s of wall-clock time
+constexpr double shortest_length = 1e-6;    // m: a micron, below the finest silt
+constexpr double narrowest_domain = 1e-3;   // m: a millimetre, a few grains
+constexpr double smallest_fraction = 1e-6;  // of a grain diameter, a step limit or a t_c
 
 // The helpers below leave a key's defaults empty: with_defaults() reads them from the
 // parameters' own (params.hpp), so that the table shows them without holding a second copy.
@@ -139,7 +152,7 @@ std::vector<ParamSpec> build_table() {
     integer("grid", "nx", "1", closed(8, 1 << 24),
             "number of cells along x", "§10.7",
             [](SceneParams& p) -> std::size_t& { return p.model.grid.nx; }),
-    real("grid", "length", "m", positive(1e6),
+    real("grid", "length", "m", closed(narrowest_domain, 1e6),
          "domain length along x (the flume's circumference on a ring)", "§9.1",
          [](SceneParams& p) -> double& { return p.model.grid.length; }),
     choice("grid", "accuracy", accuracy_names,
@@ -159,7 +172,7 @@ std::vector<ParamSpec> build_table() {
     integer("slices", "ny", "1", closed(1, 65536),
             "number of slices across the flow (1: the 2D profile model)", "§6.4",
             [](SceneParams& p) -> std::size_t& { return p.model.slices.ny; }),
-    real("slices", "width", "m", positive(1e6), "domain width across the flow",
+    real("slices", "width", "m", closed(narrowest_domain, 1e6), "domain width across the flow",
          "§7", [](SceneParams& p) -> double& { return p.model.slices.width; }),
     choice("slices", "boundary", slice_boundary_names,
            "across the flow: closed walls or periodic", "§7",
@@ -175,7 +188,7 @@ std::vector<ParamSpec> build_table() {
          "D of the linear coupling", "§6.4",
          [](SceneParams& p) -> double& { return p.model.slices.diffusivity; }),
     // [grains]
-    real("grains", "diameter", "m", positive(0.1),
+    real("grains", "diameter", "m", closed(shortest_length, 0.1),
          "grain diameter d", "§9",
          [](SceneParams& p) -> double& { return p.model.grains.diameter; }),
     real("grains", "density", "kg m-3", positive(25000.0),
@@ -211,7 +224,7 @@ std::vector<ParamSpec> build_table() {
             "across the width (a dune fed by the field it sheds into; replaces influx_fraction)",
             "§7",
             [](SceneParams& p) -> bool& { return p.model.flow.recirculate; }),
-    real("flow", "spin_up_time", "s", non_negative(1e6),
+    real("flow", "spin_up_time", "s", zero_or(shortest_time, 1e6),
          "response time of the channel flow to its drive at u_star under quadratic wall friction "
          "(spin-up from rest reaches tanh(1) = 76 % of u* after it; spin-down and reversal follow "
          "the same friction length, spin_up_time * u_star); 0: the flow follows its drive at once",
@@ -241,7 +254,7 @@ std::vector<ParamSpec> build_table() {
            "with coefficients from z0 mode by mode (A and B then unused there)",
            "§2.2, §2.4",
            [](SceneParams& p) -> FullShearKernel& { return p.model.shear.full_kernel; }),
-    real("shear", "roughness_length", "m", non_negative(1.0),
+    real("shear", "roughness_length", "m", zero_or(1e-9, 1.0),
          "z0 of Weng's kernel; 0 takes d/30", "§2.2, §2.3",
          [](SceneParams& p) -> double& { return p.model.shear.roughness_length; }),
     // [transport]
@@ -266,20 +279,20 @@ std::vector<ParamSpec> build_table() {
     boolean("transport", "slope_correction",
             "raise the threshold on uphill slopes", "§4.3",
             [](SceneParams& p) -> bool& { return p.model.transport.slope_correction; }),
-    real("transport", "saturation_length_drag", "1", positive(1000.0),
+    real("transport", "saturation_length_drag", "1", closed(smallest_fraction, 1000.0),
          "saturation length in drag lengths, L_sat / L_drag", "§4.1",
          [](SceneParams& p) -> double& { return p.model.transport.saturation_length_drag; }),
-    real("transport", "saturation_length", "m", non_negative(1e4),
+    real("transport", "saturation_length", "m", zero_or(shortest_length, 1e4),
          "saturation length L_sat; 0 takes saturation_length_drag L_drag", "§4.1",
          [](SceneParams& p) -> double& { return p.model.transport.saturation_length; }),
-    real("transport", "deposition_length_drag", "1", non_negative(1000.0),
+    real("transport", "deposition_length_drag", "1", zero_or(smallest_fraction, 1000.0),
          "deposition length in drag lengths, over which the flux decays where it exceeds q_s "
          "(the bed gains sand); 0 takes L_sat (one length for erosion and deposition)",
          "§4.5", [](SceneParams& p) -> double& { return p.model.transport.deposition_length_drag; }),
     choice("transport", "scheme", saturation_scheme_names,
            "upwind integration of the saturation equation", "§10.3",
            [](SceneParams& p) -> SaturationScheme& { return p.model.transport.scheme; }),
-    real("transport", "floor_ramp_diameters", "1", positive(1000.0),
+    real("transport", "floor_ramp_diameters", "1", closed(smallest_fraction, 1000.0),
          "sand cover (in d) over the floor below which erosion fades to zero", "§4.4",
          [](SceneParams& p) -> double& { return p.model.transport.floor_ramp_diameters; }),
     // [avalanche]
@@ -295,16 +308,16 @@ std::vector<ParamSpec> build_table() {
             "most relaxation sweeps per step", "§5.2",
             [](SceneParams& p) -> int& { return p.model.avalanche.max_sweeps; }),
     // [time]
-    real("time", "duration", "s", positive(1e12),
+    real("time", "duration", "s", closed(shortest_time, 1e12),
          "simulated time of the run", "",
          [](SceneParams& p) -> double& { return p.time.duration; }),
-    real("time", "cfl", "1", {0.0, 1.0, true, false},
+    real("time", "cfl", "1", closed(smallest_fraction, 1.0),
          "time step as a fraction of the linear stability limit of SSP-RK3", "§10.4",
          [](SceneParams& p) -> double& { return p.time.cfl; }),
-    real("time", "max_dh_diameters", "1", positive(1e6),
+    real("time", "max_dh_diameters", "1", closed(smallest_fraction, 1e6),
          "largest bed change in one step, in grain diameters", "§10.4",
          [](SceneParams& p) -> double& { return p.time.max_dh_diameters; }),
-    real("time", "max_dt", "s", positive(1e9), "longest time step", "§10.4",
+    real("time", "max_dt", "s", closed(shortest_time, 1e9), "longest time step", "§10.4",
          [](SceneParams& p) -> double& { return p.time.max_dt; }),
     integer("time", "max_steps", "1", closed(1, 1e15),
             "guard: most time steps of a run", "",
@@ -313,10 +326,10 @@ std::vector<ParamSpec> build_table() {
            "time stepping: SSP-RK3 at time.cfl of its stability limit, or an adaptive embedded "
            "Runge-Kutta pair with error control (orders 2(1), 3(2), 5(4))", "§10.4",
            [](SceneParams& p) -> Integrator& { return p.time.integrator; }),
-    real("time", "relative_tolerance", "1", {0.0, 1.0, true, false},
+    real("time", "relative_tolerance", "1", {1e-12, 1.0, false, true},
          "relative error per step of the adaptive integrators", "§10.4",
          [](SceneParams& p) -> double& { return p.time.relative_tolerance; }),
-    real("time", "absolute_tolerance", "m", positive(1.0),
+    real("time", "absolute_tolerance", "m", closed(1e-15, 1.0),
          "absolute bed error per step of the adaptive integrators", "§10.4",
          [](SceneParams& p) -> double& { return p.time.absolute_tolerance; }),
     // [initial]
@@ -324,16 +337,16 @@ std::vector<ParamSpec> build_table() {
            "initial bed: flat sand, triangular heap, Gaussian ridge, sinusoid, a netCDF file; on "
            "a sliced bed also a cone or a round Gaussian hill",
            "", [](SceneParams& p) -> InitialShape& { return p.initial.shape; }),
-    real("initial", "height", "m", non_negative(1e4),
+    real("initial", "height", "m", zero_or(shortest_length, 1e4),
          "heap or hill height (0: from mass and length)", "",
          [](SceneParams& p) -> double& { return p.initial.height; }),
-    real("initial", "length", "m", non_negative(1e6),
+    real("initial", "length", "m", zero_or(shortest_length, 1e6),
          "heap base length, or Gaussian width L of exp(-(x/L)^2) (0: from mass and height)", "",
          [](SceneParams& p) -> double& { return p.initial.length; }),
     real("initial", "mass", "kg", non_negative(1e12),
          "heap mass, with channel_width and packing (0: from height and length)", "§8.2",
          [](SceneParams& p) -> double& { return p.initial.mass; }),
-    real("initial", "channel_width", "m", positive(1e6),
+    real("initial", "channel_width", "m", closed(narrowest_domain, 1e6),
          "channel width that turns a heap's mass into a cross-section", "§8.2",
          [](SceneParams& p) -> double& { return p.initial.channel_width; }),
     real("initial", "centre", "m", non_negative(1e6),
@@ -342,7 +355,7 @@ std::vector<ParamSpec> build_table() {
     real("initial", "centre_y", "m", non_negative(1e6),
          "position across the flow of a cone or hill (0: the middle)", "",
          [](SceneParams& p) -> double& { return p.initial.centre_y; }),
-    real("initial", "radius", "m", non_negative(1e6),
+    real("initial", "radius", "m", zero_or(shortest_length, 1e6),
          "cone base radius, or the hill's width L of exp(-(r/L)^2) (0: from volume)", "",
          [](SceneParams& p) -> double& { return p.initial.radius; }),
     real("initial", "volume", "m3", non_negative(1e12),
@@ -354,7 +367,7 @@ std::vector<ParamSpec> build_table() {
     real("initial", "amplitude", "m", non_negative(1e4),
          "sinusoid amplitude", "§6",
          [](SceneParams& p) -> double& { return p.initial.amplitude; }),
-    real("initial", "wavelength", "m", positive(1e6),
+    real("initial", "wavelength", "m", closed(shortest_length, 1e6),
          "sinusoid wavelength (a whole number of them must fit a ring)", "§6",
          [](SceneParams& p) -> double& { return p.initial.wavelength; }),
     text("initial", "file", "netCDF output of an earlier run to start from (shape = \"file\")",
@@ -372,51 +385,51 @@ std::vector<ParamSpec> build_table() {
     real("flow.phase", "u_star", "m s-1", {-1.0, 10.0, false, false},
          "shear velocity of the phase (-1: flow.u_star)", "§2.1",
          [](SceneParams& p) -> double& { return p.schedule.back().u_star; }),
-    real("flow.phase", "duration", "s", positive(1e12), "the phase lasts this long",
+    real("flow.phase", "duration", "s", closed(shortest_time, 1e12), "the phase lasts this long",
          "", [](SceneParams& p) -> double& { return p.schedule.back().duration; }),
-    real("flow.phase", "end_time", "s", positive(1e12),
+    real("flow.phase", "end_time", "s", closed(shortest_time, 1e12),
          "the phase ends at this time since the run began", "",
          [](SceneParams& p) -> double& { return p.schedule.back().end_time; }),
-    real("flow.phase", "duration_tc", "1", positive(1e9),
+    real("flow.phase", "duration_tc", "1", closed(smallest_fraction, 1e9),
          "the phase lasts this many t_c (t_c from the dune length when the phase starts)",
          "§8.1", [](SceneParams& p) -> double& { return p.schedule.back().duration_tc; }),
     boolean("flow.phase", "steady",
             "the phase ends when the dune is steady (see [diagnostics]); needs max_duration",
             "§8.3", [](SceneParams& p) -> bool& { return p.schedule.back().steady; }),
-    real("flow.phase", "max_duration", "s", positive(1e12),
+    real("flow.phase", "max_duration", "s", closed(shortest_time, 1e12),
          "guard: longest duration of a steady phase", "",
          [](SceneParams& p) -> double& { return p.schedule.back().max_duration; }),
     // [diagnostics]
-    real("diagnostics", "central_slice_diameters", "1", positive(1e9),
+    real("diagnostics", "central_slice_diameters", "1", closed(smallest_fraction, 1e9),
          "width (in d) of the central slice whose profile a sliced bed reports", "§8.3",
          [](SceneParams& p) -> double& { return p.diagnostics.central_slice_diameters; }),
-    real("diagnostics", "edge_diameters", "1", positive(1e6),
+    real("diagnostics", "edge_diameters", "1", closed(smallest_fraction, 1e6),
          "height (in d) above the base level where a dune's edges are placed", "§8.3",
          [](SceneParams& p) -> double& { return p.diagnostics.edge_diameters; }),
-    real("diagnostics", "steady_window_tc", "1", positive(1e6),
+    real("diagnostics", "steady_window_tc", "1", closed(smallest_fraction, 1e6),
          "steady when Z/L, L_stoss/L and the followed sand stay in their band over this many t_c",
          "§8.3",
          [](SceneParams& p) -> double& { return p.diagnostics.steady_window_tc; }),
-    real("diagnostics", "steady_tolerance", "1", positive(1.0),
+    real("diagnostics", "steady_tolerance", "1", closed(1e-12, 1.0),
          "relative half-width of the band of the steady criterion", "§8.3",
          [](SceneParams& p) -> double& { return p.diagnostics.steady_tolerance; }),
-    real("diagnostics", "every", "s", positive(1e12),
+    real("diagnostics", "every", "s", closed(shortest_time, 1e12),
          "simulated time between diagnostic samples", "",
          [](SceneParams& p) -> double& { return p.diagnostics.every; }),
     // [output]
     text("output", "file", "netCDF output file (the -o option overrides it)",
          [](SceneParams& p) -> std::string& { return p.output.file; }),
-    real("output", "every", "s", positive(1e12),
+    real("output", "every", "s", closed(shortest_time, 1e12),
          "simulated time between output records", "",
          [](SceneParams& p) -> double& { return p.output.every; }),
-    real("output", "progress_every", "s", positive(1e9),
+    real("output", "progress_every", "s", closed(shortest_wall_time, 1e9),
          "wall-clock time between progress lines", "",
          [](SceneParams& p) -> double& { return p.output.progress_every; }),
-    real("output", "checkpoint_every", "s", non_negative(1e12),
+    real("output", "checkpoint_every", "s", zero_or(shortest_time, 1e12),
          "simulated time between checkpoints, from which `dunes run --restart` continues the "
          "run exactly (0: none; a stop by signal or by the guard writes one too)", "",
          [](SceneParams& p) -> double& { return p.output.checkpoint_every; }),
-    real("output", "checkpoint_wall_every", "s", non_negative(1e9),
+    real("output", "checkpoint_wall_every", "s", zero_or(shortest_wall_time, 1e9),
          "wall-clock time between checkpoints (0: none)", "",
          [](SceneParams& p) -> double& { return p.output.checkpoint_wall_every; }),
     text("output", "checkpoint_file",
@@ -478,6 +491,8 @@ std::optional<std::string> closest(std::string_view word, const Names& names) {
 bool Range::contains(double v) const {
   if (std::isnan(v))
     return false;
+  if (or_zero && v == 0.0)
+    return true;
   const bool above = min_open ? v > min : v >= min;
   const bool below = max_open ? v < max : v <= max;
   return above && below && std::isfinite(v);
@@ -505,7 +520,7 @@ std::string ParamSpec::allowed() const {
   case Kind::integer:
     return "an integer in " + range.describe();
   case Kind::real: {
-    std::string out = "a finite number in ";
+    std::string out = range.or_zero ? "0 or a finite number in " : "a finite number in ";
     out += range.describe();
     if (!units.empty() && units != "1") { // "1": dimensionless, nothing to say
       out += ' ';

@@ -21,8 +21,9 @@ enum class Kind { boolean, integer, real, text, choice };
 struct Range {
   double min = -1e300, max = 1e300;
   bool min_open = false, max_open = false;
+  bool or_zero = false; // 0 (the key's "none" or "derived") is allowed besides the range
   bool contains(double v) const;
-  std::string describe() const; // e.g. "(0, 0.1]"
+  std::string describe() const; // e.g. "(0, 0.1]" (without the 0 of or_zero)
 };
 
 struct ParamSpec {
