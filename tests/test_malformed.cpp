@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <netcdf.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <array>
@@ -259,4 +260,42 @@ TEST(Malformed, BadProfilesUnreadableScenesAndOverridesAreRefused) {
   const std::vector<Case> cases = generated();
   expect_refused(cases);
   std::printf("%zu malformed profiles, scene files and overrides refused\n", cases.size());
+}
+
+// Files that are not regular files (a FIFO would block the reading for ever, /dev/zero never
+// ends), a scene too large to be one, and control characters in strings and overrides (a NUL
+// would cut a name short, a line break smuggle in TOML; neither is echoed raw).
+TEST(Malformed, FifosDevicesHugeScenesAndControlCharactersAreRefused) {
+  std::vector<Case> cases;
+  const fs::path fifo = scratch() / "fifo.nc";
+  fs::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const fs::path from_fifo = profile_scene("profile_is_a_fifo", fifo);
+  cases.push_back({"profile_is_a_fifo", from_fifo.string(), "", from_fifo.string(), 6,
+                   "is not a regular file (a FIFO, a device or a socket)"});
+  for (const char* device : {"/dev/zero", "/dev/urandom"})
+    cases.push_back({std::string("scene_") + device, device, "", device, 0,
+                     "is not a regular file (a FIFO, a device or a socket)"});
+  const fs::path scene_fifo = scratch() / "fifo.toml";
+  fs::remove(scene_fifo);
+  ASSERT_EQ(mkfifo(scene_fifo.c_str(), 0600), 0);
+  cases.push_back(
+      {"scene_fifo", scene_fifo.string(), "", scene_fifo.string(), 0, "is not a regular file"});
+  const fs::path huge = write_text("huge.toml", std::string(5u << 20, '#'));
+  cases.push_back({"scene_huge", huge.string(), "", huge.string(), 0,
+                   "is 5242880 bytes long; a scene file holds at most 4194304"});
+  const fs::path nul = write_text("nul_in_string.toml", "[output]\nfile = \"a.nc\\u0000b\"\n");
+  cases.push_back({"scene_nul_in_a_string", nul.string(), "", nul.string(), 2,
+                   "[output] file = \"a.nc\\x00b\": holds a control character"});
+  const fs::path escape =
+      write_text("escape_in_choice.toml", "[initial]\nshape = \"he\\u001b[31map\"\n");
+  cases.push_back({"scene_escape_in_a_choice", escape.string(), "", escape.string(), 2,
+                   "[initial] shape = \"he\\x1b[31map\": not a known choice"});
+  const fs::path ok = write_text("ok.toml", "[grid]\nnx = 128\nlength = 1.0\n");
+  cases.push_back({"set_with_a_line_break", ok.string(),
+                   "--set \"$(printf 'grid.nx=64\\n[time]\\nduration=1')\"",
+                   "--set grid.nx=64\\n[time]\\nduration=1", 0, "holds a control character"});
+  expect_refused(cases);
+  for (const Case& c : cases) // no raw escape in any message
+    EXPECT_EQ(run_cli("check " + c.scene + " " + c.set).output.find('\x1b'), std::string::npos);
 }

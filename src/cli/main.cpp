@@ -16,6 +16,7 @@
 #include "dunes/app/run.hpp"
 #include "dunes/app/version.hpp"
 #include "dunes/io/checkpoint.hpp"
+#include "dunes/io/files.hpp"
 #include "dunes/io/netcdf.hpp"
 #include "dunes/simulation/simulation.hpp"
 #include "sweep_command.hpp"
@@ -155,20 +156,20 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const dunes::SceneError& e) {
-    std::fprintf(stderr, "dunes: error: %s\n", e.what());
+    std::fprintf(stderr, "dunes: error: %s\n", dunes::escaped(e.what()).c_str());
     return exit_bad_input;
   } catch (const dunes::nc::WriteError& e) { // a file could not take the run's data
-    std::fprintf(stderr, "dunes: the run failed: %s\n", e.what());
+    std::fprintf(stderr, "dunes: the run failed: %s\n", dunes::escaped(e.what()).c_str());
     // Without the library's exit handlers: HDF5 would flush the file that failed once more
     // (into the full disk) and crash; what was flushed before the failure stays as it is.
     std::fflush(stdout);
     std::fflush(stderr);
     std::_Exit(exit_run_failed);
   } catch (const dunes::nc::Error& e) {
-    std::fprintf(stderr, "dunes: error: %s\n", e.what());
+    std::fprintf(stderr, "dunes: error: %s\n", dunes::escaped(e.what()).c_str());
     return exit_bad_input;
   } catch (const dunes::ArchiveError& e) {
-    std::fprintf(stderr, "dunes: error: %s\n", e.what());
+    std::fprintf(stderr, "dunes: error: %s\n", dunes::escaped(e.what()).c_str());
     return exit_bad_input;
   } catch (const dunes::GuardError& e) {
     std::fprintf(stderr,
@@ -177,10 +178,10 @@ int main(int argc, char** argv) {
                  e.what(), run_output.c_str(), run_checkpoint.c_str());
     return exit_guard;
   } catch (const dunes::NumericalError& e) {
-    std::fprintf(stderr, "dunes: the run failed: %s\n", e.what());
+    std::fprintf(stderr, "dunes: the run failed: %s\n", dunes::escaped(e.what()).c_str());
     return exit_run_failed;
   } catch (const std::exception& e) { // anything else is a failure of the run, never a crash
-    std::fprintf(stderr, "dunes: the run failed: %s\n", e.what());
+    std::fprintf(stderr, "dunes: the run failed: %s\n", dunes::escaped(e.what()).c_str());
     return exit_run_failed;
   }
 }

@@ -28,11 +28,14 @@ fs::path folder_of(const std::string& path) {
 constexpr std::size_t shown_length = 240;
 } // namespace
 
-std::string shown(std::string_view name) {
+namespace {
+std::string escape(std::string_view text, bool keep_lines) {
   std::string out;
-  for (const char c : name) {
+  for (const char c : text) {
     const auto u = static_cast<unsigned char>(c);
-    if (c == '\n')
+    if (c == '\n' && keep_lines)
+      out += c;
+    else if (c == '\n')
       out += "\\n";
     else if (c == '\t')
       out += "\\t";
@@ -44,6 +47,20 @@ std::string shown(std::string_view name) {
       out += c;
     }
   }
+  return out;
+}
+} // namespace
+
+std::string escaped(std::string_view message) {
+  return escape(message, true);
+}
+
+bool has_control_character(std::string_view text) {
+  return escape(text, false) != text;
+}
+
+std::string shown(std::string_view name) {
+  const std::string out = escape(name, false);
   if (out.size() <= shown_length)
     return out;
   const std::size_t half = shown_length / 2;

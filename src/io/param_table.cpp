@@ -529,7 +529,7 @@ std::string ParamSpec::allowed() const {
     return out;
   }
   case Kind::text:
-    return "a string";
+    return "a string without control characters";
   case Kind::choice: {
     std::string out = "one of";
     for (auto c : choices)

@@ -14,6 +14,7 @@
 #include <toml++/toml.h>
 
 #include "dunes/io/choice_names.hpp"
+#include "dunes/io/files.hpp"
 #include "dunes/io/param_table.hpp"
 #include "dunes/model/initial.hpp"
 #include "dunes/physics/transport.hpp"
@@ -44,7 +45,7 @@ Where where(const std::string& source, const toml::node& node) {
 std::string written(const toml::node& node) {
   std::ostringstream out;
   if (auto* s = node.as_string())
-    out << '"' << s->get() << '"';
+    out << '"' << shown(s->get()) << '"';
   else if (node.is_table())
     out << "(a table)";
   else if (node.is_array())
@@ -94,8 +95,11 @@ Value convert(const ParamSpec& spec, const toml::node& node, const Where& w) {
     return v;
   }
   case Kind::text:
-    if (auto* s = node.as_string())
+    if (auto* s = node.as_string()) {
+      if (has_control_character(s->get())) // a NUL would cut a file name short
+        reject("holds a control character");
       return std::string(s->get());
+    }
     dunes::reject(spec, node, w, "not a string");
   case Kind::choice: {
     auto* s = node.as_string();
@@ -390,6 +394,8 @@ struct Checker {
       fail(at(key), named + "no such file" + looked);
     if (std::filesystem::is_directory(status))
       fail(at(key), named + "is a directory, not a netCDF file" + looked);
+    if (!std::filesystem::is_regular_file(status)) // a FIFO would block the reading for ever
+      fail(at(key), named + "is not a regular file (a FIFO, a device or a socket)" + looked);
     if (!std::ifstream(path))
       fail(at(key), named + "cannot be opened for reading" + looked);
   }
@@ -599,7 +605,9 @@ Scene parse_in(const std::string& text, const std::string& source,
     return convert(spec, *parsed.get("v"), w);
   };
   for (const auto& item : overrides) {
-    const Where w{"--set " + item};
+    const Where w{"--set " + shown(item)};
+    if (has_control_character(item)) // a line break would smuggle in TOML of its own
+      fail(w, "holds a control character (a line break?); give one section.key=value per --set");
     const auto eq = item.find('=');
     if (item.starts_with("flow.phase[")) {
       set_phase_key(scene, checker, item, w, override_value);
@@ -645,10 +653,21 @@ Scene parse_scene(const std::string& text, const std::string& source,
   return parse_in(text, source, overrides, {});
 }
 
+// The largest scene file read: a scene is text of a few kilobytes (/dev/zero is not).
+constexpr std::uintmax_t largest_scene = std::uintmax_t{4} << 20;
+
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   std::error_code error;
-  if (std::filesystem::is_directory(path, error))
-    throw SceneError(path + ": is a directory, not a scene file");
+  const auto status = std::filesystem::status(path, error);
+  if (std::filesystem::is_directory(status))
+    throw SceneError(shown(path) + ": is a directory, not a scene file");
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw SceneError(shown(path) +
+                     ": is not a regular file (a FIFO, a device or a socket), not a scene file");
+  if (std::filesystem::exists(status) && std::filesystem::file_size(path, error) > largest_scene)
+    throw SceneError(shown(path) + ": is " +
+                     std::to_string(std::filesystem::file_size(path, error)) +
+                     " bytes long; a scene file holds at most " + std::to_string(largest_scene));
   std::ifstream in(path);
   if (!in)
     throw SceneError(path + ": cannot read the scene file");

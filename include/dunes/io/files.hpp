@@ -12,6 +12,10 @@ struct Scene;
 // A name as a message shows it: control characters escaped (\n, \x00, ...), and a name longer
 // than a few hundred characters shortened in the middle.
 std::string shown(std::string_view name);
+// A message as a terminal shows it: control characters escaped but its line breaks.
+std::string escaped(std::string_view message);
+// Whether a text holds a control character (NUL, a line break, an escape, ...).
+bool has_control_character(std::string_view text);
 
 // Why an operation on `path` failed with the system's error number `error`, in words for
 // people: "no such directory: out/flume", "is open in another process", "no space left on
