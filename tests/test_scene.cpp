@@ -291,7 +291,8 @@ TEST(Scene, TheSizeNotGivenFollowsFromTheMassOrVolume) {
   EXPECT_DOUBLE_EQ(h.length, 0.8);
   EXPECT_DOUBLE_EQ(h.height, 2.0 * 2.0 / (2500.0 * 0.6 * 0.09) / 0.8);
   const Scene cone = parse_scene(
-      "[slices]\nny = 8\n[initial]\nshape = \"cone\"\nvolume = 1e-6\nradius = 0.01\n", "c.toml");
+      "[slices]\nny = 8\nwidth = 0.05\n[initial]\nshape = \"cone\"\nvolume = 1e-6\nradius = 0.01\n",
+      "c.toml");
   const ConeShape c = cone_shape(cone.params.initial);
   EXPECT_DOUBLE_EQ(c.radius, 0.01);
   EXPECT_NEAR(c.height, 3e-6 / (std::numbers::pi * 1e-4), 1e-15);

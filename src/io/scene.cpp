@@ -295,6 +295,9 @@ struct Checker {
       check_round_shape();
     if (init.shape == InitialShape::gaussian && !(init.length > 0.0))
       contradiction("initial.length", "a Gaussian hill needs a width > 0");
+    if (init.shape == InitialShape::gaussian)
+      require_resolved("initial.length", "a Gaussian ridge", "its width L", init.length,
+                       0.5 * cell_length());
     if (init.shape == InitialShape::sinusoid)
       check_sinusoid();
     check_start_file();
@@ -316,6 +319,32 @@ struct Checker {
     require_allowed("initial.mass", "initial.length", heap.length, "the heap's length");
     if (heap.length >= scene.params.model.grid.length)
       contradiction("initial.length", "the heap is longer than the domain");
+    require_resolved(given("initial.length") ? "initial.length" : "initial.mass", "a heap",
+                     "its base", heap.length, 2.0 * cell_length());
+  }
+
+  double cell_length() const {
+    const auto& grid = scene.params.model.grid;
+    return grid.length / static_cast<double>(grid.nx);
+  }
+  double slice_width() const {
+    const auto& slices = scene.params.model.slices;
+    return slices.width / static_cast<double>(slices.ny);
+  }
+
+  // An initial shape the grid resolves: a shape narrower than a few cells would vanish between
+  // the cell centres, or start far too low (as an unresolved sinusoid would).
+  void require_resolved(const std::string& key, const std::string& shape, const std::string& size,
+                        double value, double least) const {
+    if (!(value >= least))
+      contradiction(
+          key, shape + " needs " + size + " resolved by the grid: " + format_value(value) +
+                   " m, at least " + format_value(least) +
+                   " m (the cells are grid.length/grid.nx = " + format_value(cell_length()) +
+                   " m long" +
+                   (scene.params.model.slices.ny > 1
+                        ? ", slices.width/slices.ny = " + format_value(slice_width()) + " m wide)"
+                        : ")"));
   }
 
   // A cone or a round Gaussian hill, on a sliced bed.
@@ -326,6 +355,8 @@ struct Checker {
     if (init.shape == InitialShape::gaussian_hill) {
       if (!(init.radius > 0.0 && init.height > 0.0))
         contradiction("initial.radius", "a round Gaussian hill needs a radius and a height > 0");
+      require_resolved("initial.radius", "a round Gaussian hill", "its width L", init.radius,
+                       0.5 * std::max(cell_length(), slice_width()));
       return;
     }
     if (init.volume > 0.0) {
@@ -339,6 +370,8 @@ struct Checker {
     const ConeShape cone = cone_shape(init);
     require_allowed("initial.volume", "initial.height", cone.height, "the cone's height");
     require_allowed("initial.volume", "initial.radius", cone.radius, "the cone's radius");
+    require_resolved(given("initial.radius") ? "initial.radius" : "initial.volume", "a cone",
+                     "its radius", cone.radius, std::max(cell_length(), slice_width()));
   }
 
   // At least two cells per wavelength, and on a ring a whole number of wavelengths.
