@@ -37,7 +37,6 @@ SceneParams air_defaults() {
   p.initial.channel_width = 1.0;
   p.initial.amplitude = 1e-3;
   p.initial.wavelength = 20.0;
-  p.diagnostics.every = 3600.0;
   p.output.every = 3600.0;
   return p;
 }

@@ -74,10 +74,8 @@ std::vector<Phase> phases_of(const std::vector<FlowPhaseParams>& schedule,
       break;
     case PhaseEnd::duration_tc:
       // t_c of this phase's flow for the dune it starts from.
-      ph.duration = [sp, &dune](const Simulation& s) {
-        const TrackerSettings& ts = dune.settings();
-        return sp.duration_tc * time_scale_tc(dune.shape_now(s).length, ts.density_ratio,
-                                              ts.diameter, sp.u_star, ts.u_threshold_tc);
+      ph.duration = [d = sp.duration_tc, &dune](const Simulation& s) {
+        return d * dune.phase_time_scale(s);
       };
       break;
     case PhaseEnd::steady:

@@ -31,6 +31,10 @@ void Simulation::set_phases(std::vector<Phase> phases) {
 void Simulation::every(double interval, Callback f) {
   on_time_.push_back({interval, state_.time, std::move(f)});
 }
+void Simulation::every_phase(Interval interval_of, Callback f) {
+  on_time_.push_back({0.0, state_.time, std::move(f)});
+  on_time_.back().interval_of = std::move(interval_of);
+}
 void Simulation::every_wall(double seconds, Callback f) {
   on_wall_.push_back({seconds, seconds, std::move(f)});
 }
@@ -93,9 +97,10 @@ void Simulation::serialize(Archive& a) {
     throw ArchiveError("the checkpoint's schedules (" + std::to_string(counters.size()) +
                        ") are not this run's (" + std::to_string(on_time_.size()) + ")");
   for (std::size_t k = 0; k < counters.size(); ++k) {
-    if (counters[k].interval != on_time_[k].interval)
+    if (!on_time_[k].interval_of && counters[k].interval != on_time_[k].interval)
       throw ArchiveError("the checkpoint's schedule " + std::to_string(k + 1) +
                          " has another interval than this run's");
+    on_time_[k].interval = counters[k].interval; // a phase's own interval as it was set
     on_time_[k].next = counters[k].next;
     on_time_[k].origin = counters[k].origin;
     on_time_[k].last = counters[k].last;
@@ -217,6 +222,16 @@ void Simulation::run() {
     if (!resumed) {
       ended_early_ = false;
       phase_end_ = phase_start_ + p.duration(*this);
+      for (auto& s : on_time_)
+        if (s.interval_of) {
+          s.interval = s.interval_of(*this);
+          if (!(s.interval > 0.0)) // none: only the phase's ends
+            s.interval = std::numeric_limits<double>::infinity();
+          // The phase's start is called at once, unless the last phase's end was called there.
+          s.origin = phase_start_;
+          s.count = s.last == phase_start_ ? 1 : 0;
+          s.next = s.count == 0 ? s.origin : s.origin + s.interval;
+        }
       for (auto& f : on_start_)
         f(*this);
     }

@@ -1,9 +1,11 @@
 #pragma once
-// Compares two netCDF files variable by variable, bit for bit, for the restart tests.
+// Compares two netCDF files variable by variable, bit for bit, for the restart tests; reads
+// their variables and attributes.
 #include <netcdf.h>
 
 #include <array>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,14 @@ inline std::vector<double> read_all(const nc::File& f, int var) {
 inline std::vector<double> read_all(const std::string& path, const std::string& name) {
   const nc::File f(path, nc::Mode::read);
   return read_all(f, f.variable(name));
+}
+
+// A global attribute of the file at `path` as a number; NaN when it has none of that name.
+inline double global_attribute(const std::string& path, const std::string& name) {
+  const nc::File f(path, nc::Mode::read);
+  double value = std::numeric_limits<double>::quiet_NaN();
+  nc_get_att_double(f.id(), NC_GLOBAL, name.c_str(), &value);
+  return value;
 }
 
 // "" when both files hold the same variables with the same shapes and bits, else the first

@@ -145,6 +145,25 @@ TEST(Cli, RunPrintsTheReversalOfTheFirstLaterPhaseAgainstTheFirstFlowOnly) {
   EXPECT_EQ(r.output.find("T_rev"), std::string::npos) << r.output;
 }
 
+// T is interpolated between diagnostics samples: the summary and the attributes say how far apart.
+TEST(Cli, RunGivesTheDevelopmentTimeWithItsResolution) {
+  const std::string scene = "[grid]\nnx = 128\nlength = 1.0\n[initial]\nshape = \"heap\"\n"
+                            "height = 0.02\nlength = 0.2\n[output]\nevery = 1\n"
+                            "[diagnostics]\nevery = 0.25\n[[flow.phase]]\ndirection = 1\n"
+                            "steady = true\nmax_duration = 12\n[[flow.phase]]\ndirection = -1\n"
+                            "steady = true\nmax_duration = 12\n";
+  const fs::path out = scratch() / "resolution.nc";
+  const auto r = run("run " + write_scene("resolution.toml", scene).string() +
+                     " -q --overwrite -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("dT(s)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("interpolated between samples 0.25 s and 0.25 s apart"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(dunes::test::global_attribute(out.string(), "phase1_development_time_resolution"),
+            0.25);
+}
+
 TEST(Cli, CompareRunsTheThreeFidelities) {
   const fs::path two = write_scene("c2d.toml", tiny);
   const fs::path three =

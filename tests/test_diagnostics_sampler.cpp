@@ -33,6 +33,27 @@ TEST(DiagnosticsSampler, SamplesTheDuneOnItsScheduleAndWhereAPhaseBeginsOrEnds) 
   EXPECT_TRUE(dune.horn_times().empty()); // a profile has no horns
 }
 
+TEST(DiagnosticsSampler, WithoutAnIntervalEachPhaseIsSampledAThousandthOfItsTcApart) {
+  ObservedRun run(test::observed_profile); // diagnostics.every = 0: from t_c
+  EXPECT_EQ(run.scene.params.diagnostics.every, 0.0);
+  DiagnosticsSampler dune(run.scene.params, run.model);
+  run.phases({1}, 1.0); // the drive of the first phase, for its t_c
+  const double t_c = dune.phase_time_scale(run.sim);
+  ASSERT_TRUE(std::isfinite(t_c) && t_c > 0.0);
+  const double interval = t_c / DiagnosticsSampler::samples_per_tc;
+  run.phases({1}, 25.0 * interval);
+  dune.attach(run.sim);
+  run.sim.run();
+  const auto& samples = dune.tracker().samples();
+  ASSERT_EQ(samples.size(), 26u); // the phase's start and 25 more
+  EXPECT_NEAR(samples[1].time - samples[0].time, interval, 1e-12 * t_c);
+  EXPECT_NEAR(samples.back().time, 25.0 * interval, 1e-12 * t_c);
+  // A given interval is taken as it is.
+  ObservedRun given(test::observed_profile, {"diagnostics.every=0.4"});
+  DiagnosticsSampler fixed(given.scene.params, given.model);
+  EXPECT_EQ(fixed.sample_interval(given.sim), 0.4);
+}
+
 TEST(DiagnosticsSampler, OnASlicedBedTheHornLengthIsSampledWithTheDune) {
   ObservedRun run(test::observed_sliced, {"diagnostics.every=0.5"});
   run.phases({1}, 1.0);

@@ -23,9 +23,11 @@ const auto* const printer = ::testing::AddGlobalTestEnvironment(new MatrixPrinte
 
 // The off-centre heap on a short ring of tests/small_heap.toml (water defaults: L_sat = 12.65 mm,
 // dx = 6.25 mm).
+// The diagnostics' samples are 0.1 s apart (not the default t_c / 1000): the step counts
+// measured below include the steps landed on them.
 const std::string heap_ring = "[grid]\nnx = 64\nlength = 0.4\n"
                               "[initial]\nshape = \"heap\"\nheight = 0.02\nlength = 0.12\n"
-                              "centre = 0.15\n";
+                              "centre = 0.15\n[diagnostics]\nevery = 0.1\n";
 std::string small_heap(double duration, const std::string& extra = "") {
   return heap_ring + "[time]\nduration = " + std::to_string(duration) + "\n" + extra;
 }

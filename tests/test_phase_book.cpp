@@ -24,12 +24,8 @@ std::string output_path(const char* name) {
   return (test::scratch_dir("dunes_phase_book_test") / name).string();
 }
 
-// A global attribute of the file at `path`; NaN when it has none of that name.
 double attribute(const std::string& path, const std::string& name) {
-  const nc::File f(path, nc::Mode::read);
-  double value = NAN;
-  nc_get_att_double(f.id(), NC_GLOBAL, name.c_str(), &value);
-  return value;
+  return test::global_attribute(path, name);
 }
 
 bool same_bits(double a, double b) {

@@ -16,6 +16,7 @@ PhaseSummary phase(int direction, double T = -1.0) {
   p.direction = direction;
   p.steady = T >= 0.0;
   p.development_time = p.steady ? T : 0.0;
+  p.development_resolution = p.steady ? 0.01 * T : 0.0;
   p.t_c = 10.0;
   return p;
 }
@@ -43,6 +44,13 @@ TEST(RunSummary, CycleTimesAreThoseOfTheDevelopmentAndTheReversal) {
   EXPECT_DOUBLE_EQ(c.dev, 2.0);
   EXPECT_DOUBLE_EQ(c.rev, 0.5);
   EXPECT_DOUBLE_EQ(c.rev_over_dev, 0.25);
+}
+
+TEST(RunSummary, CycleTimesCarryTheResolutionOfEachTime) {
+  const CycleTimes c = cycle_times(run_of({phase(1, 20.0), phase(0), phase(-1, 5.0)}));
+  EXPECT_DOUBLE_EQ(c.dev_resolution, 0.2);
+  EXPECT_DOUBLE_EQ(c.rev_resolution, 0.05);
+  EXPECT_TRUE(std::isnan(cycle_times(run_of({phase(1), phase(-1, 5.0)})).dev_resolution));
 }
 
 TEST(RunSummary, AnUnsteadyReversalLeavesItsTimeUnknownThoughALaterPhaseIsSteady) {

@@ -41,6 +41,25 @@ TEST(Simulation, CallbacksLandExactlyOnTheirTimes) {
   EXPECT_EQ(sim.state().time, 1.0);
 }
 
+TEST(Simulation, APhasesOwnIntervalIsSetWhenThePhaseStartsAndCountedFromItsStart) {
+  SlicedModel model(ring(), std::vector<double>(128, 0.0));
+  State s;
+  s.h = bump(128);
+  Simulation sim(model, s, SimulationSettings{});
+  const Flow flow{0.2, 1};
+  auto lasting = [](double d) { return [d](const Simulation&) { return d; }; };
+  sim.set_phases({{flow, lasting(0.5), {}}, {flow, lasting(0.6), {}}});
+  std::vector<double> times;
+  // 0.2 s in the first phase, 0.25 s in the second (from its start at 0.5 s).
+  sim.every_phase([](const Simulation& r) { return r.phase() == 0 ? 0.2 : 0.25; },
+                  [&](Simulation& r) { times.push_back(r.state().time); });
+  sim.run();
+  const std::vector<double> expected{0.0, 0.2, 0.4, 0.5, 0.75, 1.0, 1.1};
+  ASSERT_EQ(times.size(), expected.size());
+  for (std::size_t k = 0; k < expected.size(); ++k)
+    EXPECT_NEAR(times[k], expected[k], 1e-12) << k;
+}
+
 TEST(Simulation, AStepTakesTheAllowedLengthOrLandsOnItsTarget) {
   SlicedModel model(ring(), std::vector<double>(128, 0.0));
   State s;

@@ -31,13 +31,18 @@ TEST(Steady, StepIsSteadyFromTheStep) {
   const auto s = sample(100.0, 0.5, [](double t) { return t < 30.0 ? 0.3 - 0.003 * t : 0.12; });
   const auto p = find_plateau(s.t, s.f, {10.0, 0.01}, 0.0);
   ASSERT_TRUE(p);
-  EXPECT_DOUBLE_EQ(p->start, 30.0);
+  // The entry lies between the last sample outside (29.5) and the first inside (30).
+  EXPECT_GT(p->start, 29.5);
+  EXPECT_LE(p->start, 30.0);
+  EXPECT_DOUBLE_EQ(p->first_sample, 30.0);
+  EXPECT_DOUBLE_EQ(p->resolution, 0.5);
   EXPECT_DOUBLE_EQ(p->detected, 40.0);
   // An unchanging series is steady from the start.
   const auto flat = sample(50.0, 0.5, [](double) { return 0.2; });
   const auto q = find_plateau(flat.t, flat.f, {10.0, 0.01}, 0.0);
   ASSERT_TRUE(q);
   EXPECT_DOUBLE_EQ(q->start, 0.0);
+  EXPECT_DOUBLE_EQ(q->resolution, 0.0); // in the band from the first sample on
 }
 
 TEST(Steady, RampIntoAPlateauEntersWithinTheTolerance) {
@@ -45,7 +50,26 @@ TEST(Steady, RampIntoAPlateauEntersWithinTheTolerance) {
   const auto s = sample(200.0, 0.1, [](double t) { return std::max(0.12, 0.3 - 0.003 * t); });
   const auto p = find_plateau(s.t, s.f, {10.0, 0.01}, 0.0);
   ASSERT_TRUE(p);
-  EXPECT_NEAR(p->start, 59.6, 0.11);
+  EXPECT_NEAR(p->start, 59.6, 1e-9); // a straight line is interpolated exactly
+}
+
+TEST(Steady, TheEntryIsFoundBetweenSamplesAndDoesNotMoveWithTheSamplingInterval) {
+  // 1 + 0.5 exp(-t/10) sampled 0.5 s, 0.1 s and 0.02 s apart: the entries agree within a fifth
+  // of the coarser interval (rounded to samples they would move by up to a whole one), each with
+  // its interval as its resolution. What remains is the settled value's own dependence on when
+  // the plateau is detected, which moves with the sampling too.
+  std::vector<double> starts;
+  for (double dt : {0.5, 0.1, 0.02}) {
+    const auto s = sample(300.0, dt, [](double t) { return 1.0 + 0.5 * std::exp(-t / 10.0); });
+    const auto p = find_plateau(s.t, s.f, {20.0, 0.01}, 0.0);
+    ASSERT_TRUE(p);
+    EXPECT_NEAR(p->resolution, dt, 1e-9);
+    EXPECT_LE(p->start, p->first_sample);
+    EXPECT_GT(p->start, p->first_sample - dt);
+    starts.push_back(p->start);
+  }
+  EXPECT_NEAR(starts[0], starts[2], 0.2 * 0.5);
+  EXPECT_NEAR(starts[1], starts[2], 0.2 * 0.1);
 }
 
 TEST(Steady, ExponentialRelaxationEntersItsBandWhereExpected) {
@@ -97,7 +121,8 @@ TEST(Steady, AllSeriesMustBeSteadyAndOnlyThePhaseCounts) {
     s.f[1].push_back(t < 50.0 ? 3.0 + t : 53.0);
   const auto p = find_plateau(s.t, s.f, {10.0, 0.01}, 0.0);
   ASSERT_TRUE(p);
-  EXPECT_DOUBLE_EQ(p->start, 50.0);
+  // The second series enters 53 (1 - 0.01) = 52.47 at t = 49.47, on its straight line.
+  EXPECT_NEAR(p->start, 49.47, 1e-9);
   // From t = 60 on only: the plateau can't start before the phase.
   const auto later = find_plateau(s.t, s.f, {10.0, 0.01}, 60.0);
   ASSERT_TRUE(later);

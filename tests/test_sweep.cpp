@@ -283,7 +283,12 @@ TEST(SweepRun, IndexFailedMemberAndResume) {
   for (std::string x; std::getline(fields, x, ',');)
     f.push_back(x);
   EXPECT_GT(std::stod(f[4]), 0.0);
-  EXPECT_GT(std::stod(f[7]), 0.0); // Z/L
+  // T with its resolution: the interval between the samples it was interpolated between.
+  EXPECT_NE(header.find(",T_rev_over_T_dev,T_dev_resolution,T_rev_resolution,Z_over_L,"),
+            std::string::npos)
+      << header;
+  EXPECT_GT(std::stod(f[7]), 0.0);
+  EXPECT_GT(std::stod(f[9]), 0.0); // Z/L
 
   // Resumed: done members are not run again, the failed one is tried again.
   const auto mtime = fs::last_write_time(out / "member_0000.nc");

@@ -28,7 +28,9 @@ CI_NX = 2048  # dx = 2.93 mm = L_sat / 4.3
 HEAPS = flume.HEAP_CASES
 REVERSALS = "gi"  # the lowest and the highest u*
 REFERENCE_TABLE = os.path.join(flume.ROOT, "validation", "reference", "flume_nx4096.csv")
-DIAGNOSTIC_SAMPLE_S = 0.1  # s, diagnostics.every of the water scenes: T is known to this step
+# s, diagnostics.every of the reference table's runs (0.1 s then; now T is interpolated between
+# samples t_c / 1000 apart by default): T of the reference is known to this step
+DIAGNOSTIC_SAMPLE_S = 0.1
 
 # Tolerances (validation/README.md explains each from the campaign's numbers).
 TC_STUDY_ROUNDING_S = 0.5  # the study gives t_c in whole seconds

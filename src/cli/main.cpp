@@ -46,15 +46,17 @@ const char* direction_name(int d) {
 }
 
 void print_phases(const std::vector<dunes::PhaseSummary>& phases) {
-  std::printf("phase  flow     u*(m/s)  duration(s)  steady  T(s)     L_eq(m)  t_c(s)   T/t_c   "
-              "Z(m)     Z/L     Ls/L   static(never-eroded)  static(overlap)\n");
-  std::printf("(shape at the end of each phase; static fractions when the plateau began)\n");
+  std::printf("phase  flow     u*(m/s)  duration(s)  steady  T(s)     dT(s)     L_eq(m)  t_c(s)   "
+              "T/t_c   Z(m)     Z/L     Ls/L   static(never-eroded)  static(overlap)\n");
+  std::printf("(shape at the end of each phase; static fractions when the plateau began; T "
+              "interpolated between diagnostics samples dT apart)\n");
   for (const auto& p : phases) {
     const double T = p.development_time;
-    std::printf("%-6zu %-8s %-8.4g %-12.6g %-7s %-8.4g %-8.4g %-8.4g %-7.3f %-8.4g %-7.4f %-6.3f "
-                "%-21.3f %.3f\n",
+    std::printf("%-6zu %-8s %-8.4g %-12.6g %-7s %-8.4g %-9.3g %-8.4g %-8.4g %-7.3f %-8.4g %-7.4f "
+                "%-6.3f %-21.3f %.3f\n",
                 p.index + 1, direction_name(p.direction), p.u_star, p.end - p.start,
-                p.steady ? "yes" : "no", p.steady ? T : NAN, p.L_eq, p.t_c,
+                p.steady ? "yes" : "no", p.steady ? T : NAN,
+                p.steady ? p.development_resolution : NAN, p.L_eq, p.t_c,
                 p.steady ? T / p.t_c : NAN, p.last.shape.height, p.last.Z_over_L,
                 p.last.Lstoss_over_L, p.developed.never_eroded, p.developed.overlap);
   }
@@ -67,8 +69,9 @@ void print_summary(const dunes::RunSummary& s) {
   const dunes::CycleTimes c = dunes::cycle_times(s);
   const auto reversal = dunes::reversal_phase(s.phases);
   if (reversal && s.phases.front().steady && s.phases[*reversal].steady)
-    std::printf("T_dev/t_c = %.3f, T_rev/t_c = %.3f, T_rev/T_dev = %.3f\n", c.dev, c.rev,
-                c.rev_over_dev);
+    std::printf("T_dev/t_c = %.3f, T_rev/t_c = %.3f, T_rev/T_dev = %.3f (T_dev and T_rev "
+                "interpolated between samples %.3g s and %.3g s apart)\n",
+                c.dev, c.rev, c.rev_over_dev, c.dev_resolution, c.rev_resolution);
   if (!std::isnan(c.dev_horns) || !std::isnan(c.rev_horns))
     std::printf("from the horn length: T_dev/t_c = %.3f, T_rev/t_c = %.3f\n", c.dev_horns,
                 c.rev_horns);

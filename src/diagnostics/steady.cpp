@@ -7,13 +7,30 @@ namespace dunes {
 
 namespace {
 
+// Whether f lies within tol (relative) of `reference` (never when f is not a number).
+bool within(double f, double reference, double tol) {
+  return std::abs(f - reference) <= tol * std::abs(reference);
+}
+
 // Whether samples [first, last] of f all lie within tol (relative) of `reference`.
 bool in_band(const std::vector<double>& f, std::size_t first, std::size_t last, double tol,
              double reference) {
   for (std::size_t i = first; i <= last; ++i)
-    if (!(std::abs(f[i] - reference) <= tol * std::abs(reference)))
+    if (!within(f[i], reference, tol))
       return false;
   return true;
+}
+
+// When f, straight between (t0, f0) and (t1, f1) with f1 in the band, enters the band around
+// `reference`: t0 when f0 is inside already, t1 when f0 is not a number.
+double band_entry(double f0, double f1, double t0, double t1, double reference, double tol) {
+  if (within(f0, reference, tol))
+    return t0;
+  if (!std::isfinite(f0))
+    return t1;
+  const double edge = reference + std::copysign(tol * std::abs(reference), f0 - reference);
+  const double theta = std::clamp((edge - f0) / (f1 - f0), 0.0, 1.0);
+  return t0 + theta * (t1 - t0);
 }
 
 } // namespace
@@ -53,13 +70,20 @@ std::optional<Plateau> find_plateau(std::span<const double> times,
     while (start > begin) {
       bool inside = true;
       for (std::size_t k = 0; k < series.size(); ++k)
-        inside =
-            inside && std::abs(series[k][start - 1] - means[k]) <= c.tolerance * std::abs(means[k]);
+        inside = inside && within(series[k][start - 1], means[k], c.tolerance);
       if (!inside)
         break;
       --start;
     }
-    return Plateau{times[last], times[start]};
+    if (start == begin)
+      return Plateau{times[last], times[start], times[start], 0.0};
+    // The entry lies between the samples start - 1 (some series outside) and start (all inside).
+    const double t0 = times[start - 1], t1 = times[start];
+    double entry = t0;
+    for (std::size_t k = 0; k < series.size(); ++k)
+      entry = std::max(
+          entry, band_entry(series[k][start - 1], series[k][start], t0, t1, means[k], c.tolerance));
+    return Plateau{times[last], entry, t1, t1 - t0};
   }
   return std::nullopt;
 }

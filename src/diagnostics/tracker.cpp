@@ -148,6 +148,7 @@ void serialize(Archive& a, PhaseSummary& p) {
   a("end", p.end);
   a("steady", p.steady);
   a("development_time", p.development_time);
+  a("development_resolution", p.development_resolution);
   a("detected_at", p.detected_at);
   a("L_eq", p.L_eq);
   a("t_c", p.t_c);
@@ -173,6 +174,8 @@ void DuneTracker::serialize(Archive& a) {
   a.optional("plateau", plateau_, [](Archive& part, Plateau& p) {
     part("detected", p.detected);
     part("start", p.start);
+    part("first_sample", p.first_sample);
+    part("resolution", p.resolution);
   });
   a("checked_samples", checked_samples_);
 }
@@ -190,9 +193,10 @@ PhaseSummary DuneTracker::end_phase(double time) {
   p.steady = found.has_value();
   if (found) {
     p.development_time = found->start - phase_start_;
+    p.development_resolution = found->resolution;
     p.detected_at = found->detected - phase_start_;
     for (std::size_t k = phase_first_sample_; k < samples_.size(); ++k)
-      if (samples_[k].time == found->start)
+      if (samples_[k].time == found->first_sample)
         p.developed = samples_[k];
   }
   p.L_eq = p.last.shape.length;

@@ -400,8 +400,11 @@ std::vector<ParamSpec> build_table() {
     real("diagnostics", "steady_tolerance", "1", positive(1.0),
          "relative half-width of the band of the steady criterion", "§8.3",
          [](SceneParams& p) -> double& { return p.diagnostics.steady_tolerance; }),
-    real("diagnostics", "every", "s", positive(1e12),
-         "simulated time between diagnostic samples", "",
+    real("diagnostics", "every", "s", non_negative(1e12),
+         "simulated time between diagnostic samples (0: t_c / 1000 of each phase, t_c from the "
+         "dune length when the phase starts; the development time is interpolated between "
+         "samples)",
+         "§8.3",
          [](SceneParams& p) -> double& { return p.diagnostics.every; }),
     // [output]
     text("output", "file", "netCDF output file (the -o option overrides it)",

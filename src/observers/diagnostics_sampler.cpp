@@ -1,5 +1,8 @@
 #include "dunes/observers/diagnostics_sampler.hpp"
 
+#include <cmath>
+
+#include "dunes/diagnostics/timescale.hpp"
 #include "dunes/simulation/simulation.hpp"
 
 namespace dunes {
@@ -42,7 +45,25 @@ void DiagnosticsSampler::attach(Simulation& sim) {
   sim.every_step([this](Simulation& s) {
     tracker_.after_step(central_.profile(s.state().h), s.state().frame_offset);
   });
-  sim.every(every_, [this](Simulation& s) { take_sample(s); });
+  auto sample = [this](Simulation& s) { take_sample(s); };
+  if (every_ > 0.0) // a given interval, counted from the run's start
+    sim.every(every_, sample);
+  else
+    sim.every_phase([this](const Simulation& s) { return sample_interval(s); }, sample);
+}
+
+double DiagnosticsSampler::phase_time_scale(const Simulation& s) {
+  return time_scale_tc(shape_now(s).length, settings_.density_ratio, settings_.diameter,
+                       s.drive().u_star, settings_.u_threshold_tc);
+}
+
+double DiagnosticsSampler::sample_interval(const Simulation& s) {
+  if (every_ > 0.0)
+    return every_;
+  const double t_c = phase_time_scale(s);
+  // Without a finite t_c (no dune, a flow below threshold), the phase's longest duration serves.
+  const double scale = std::isfinite(t_c) && t_c > 0.0 ? t_c : s.phase_end() - s.phase_start();
+  return scale / samples_per_tc;
 }
 
 const DuneSample& DiagnosticsSampler::sample_now(const Simulation& s) {

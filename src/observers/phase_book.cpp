@@ -41,19 +41,21 @@ void PhaseBook::end_phase(const Simulation& s) {
 void PhaseBook::put_attributes(std::size_t k) {
   const PhaseSummary& ps = phases_[k];
   const std::string key = "phase" + std::to_string(ps.index + 1) + "_";
-  for (const auto& [name, value] : {std::pair<const char*, double>{"direction", ps.direction},
-                                    {"u_star", ps.u_star},
-                                    {"start", ps.start},
-                                    {"end", ps.end},
-                                    {"steady", ps.steady ? 1.0 : 0.0},
-                                    {"development_time", ps.steady ? ps.development_time : NAN},
-                                    {"L_eq", ps.L_eq},
-                                    {"t_c", ps.t_c},
-                                    {"Z", ps.last.shape.height},
-                                    {"Z_over_L", ps.last.Z_over_L},
-                                    {"Lstoss_over_L", ps.last.Lstoss_over_L},
-                                    {"static_fraction_never_eroded", ps.developed.never_eroded},
-                                    {"static_fraction_overlap", ps.developed.overlap}})
+  for (const auto& [name, value] :
+       {std::pair<const char*, double>{"direction", ps.direction},
+        {"u_star", ps.u_star},
+        {"start", ps.start},
+        {"end", ps.end},
+        {"steady", ps.steady ? 1.0 : 0.0},
+        {"development_time", ps.steady ? ps.development_time : NAN},
+        {"development_time_resolution", ps.steady ? ps.development_resolution : NAN},
+        {"L_eq", ps.L_eq},
+        {"t_c", ps.t_c},
+        {"Z", ps.last.shape.height},
+        {"Z_over_L", ps.last.Z_over_L},
+        {"Lstoss_over_L", ps.last.Lstoss_over_L},
+        {"static_fraction_never_eroded", ps.developed.never_eroded},
+        {"static_fraction_overlap", ps.developed.overlap}})
     output_.put_global(key + name, value);
   if (dune_.sliced()) {
     output_.put_global(key + "development_time_horns", horn_development_times_[k]);

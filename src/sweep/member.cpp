@@ -26,6 +26,8 @@ const std::vector<Column>& result_columns() {
   static const std::vector<Column> columns{{"T_dev_over_tc", "1", &Result::T_dev_over_tc},
                                            {"T_rev_over_tc", "1", &Result::T_rev_over_tc},
                                            {"T_rev_over_T_dev", "1", &Result::T_rev_over_T_dev},
+                                           {"T_dev_resolution", "s", &Result::T_dev_resolution},
+                                           {"T_rev_resolution", "s", &Result::T_rev_resolution},
                                            {"Z_over_L", "1", &Result::Z_over_L},
                                            {"t_c_dev", "s", &Result::t_c_dev},
                                            {"L_eq_dev", "m", &Result::L_eq_dev},
@@ -52,6 +54,8 @@ Result summarise(const RunSummary& s) {
   r.T_dev_over_tc = c.dev;
   r.T_rev_over_tc = c.rev;
   r.T_rev_over_T_dev = c.rev_over_dev;
+  r.T_dev_resolution = c.dev_resolution;
+  r.T_rev_resolution = c.rev_resolution;
   const double nan = std::nan("");
   r.Z_over_L = s.phases.empty() ? nan : s.phases.front().last.Z_over_L;
   r.t_c_dev = s.phases.empty() ? nan : s.phases.front().t_c;

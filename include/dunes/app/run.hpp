@@ -73,6 +73,9 @@ struct CycleTimes {
   double dev_horns = std::numeric_limits<double>::quiet_NaN();
   double rev_horns = std::numeric_limits<double>::quiet_NaN();
   double rev_over_dev_horns = std::numeric_limits<double>::quiet_NaN(); // (s / s)
+  // s: the intervals between the diagnostics samples T_dev and T_rev were interpolated between
+  double dev_resolution = std::numeric_limits<double>::quiet_NaN();
+  double rev_resolution = std::numeric_limits<double>::quiet_NaN();
 };
 CycleTimes cycle_times(const RunSummary& s);
 

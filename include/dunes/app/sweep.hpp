@@ -63,6 +63,8 @@ struct Result {
   double T_dev_over_tc = unknown; // development time over t_c of the first phase (NaN: none)
   double T_rev_over_tc = unknown; // the first later phase against the first flow (NaN: none)
   double T_rev_over_T_dev = unknown;
+  // s: the intervals between the diagnostics samples T_dev and T_rev lie between
+  double T_dev_resolution = unknown, T_rev_resolution = unknown;
   double Z_over_L = unknown; // the developed dune: end of the first phase
   double t_c_dev = unknown;  // s, of the first phase
   double L_eq_dev = unknown; // m, the developed length

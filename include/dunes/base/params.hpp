@@ -146,7 +146,7 @@ struct DiagnosticsParams {
   double edge_diameters = 1.0;           // sand thinner than this many d is not part of the dune
   double steady_window_tc = 1.0;         // steady window in t_c
   double steady_tolerance = 0.02;        // relative band of Z/L and L_stoss/L over the window
-  double every = 0.1;                    // s between samples
+  double every = 0.0;                    // s between samples (0: t_c / 1000 of each phase)
 };
 
 struct OutputParams {

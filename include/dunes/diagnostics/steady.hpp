@@ -4,9 +4,12 @@
 // A series is steady at time t when, over the trailing window [t - window, t], every sample lies
 // within a relative band `tolerance` of its settled value f_s, the mean over the newest quarter
 // of the window: max |f - f_s| <= tolerance |f_s|.
-// The development time is then the start of the plateau: the earliest time after which every
-// sample up to t stays in that band (so it may reach back before the window). A NaN sample is
-// never in a band, so a caller marks samples that must not count as steady with NaN.
+// The development time is then the start of the plateau: when the last series entered its band
+// for good (so it may reach back before the window). That entry lies between two samples, the
+// last one outside the band and the first one inside; it is placed where the straight line
+// between them crosses the band's edge, so that it does not move with the sampling interval by
+// whole samples. A NaN sample is never in a band, so a caller marks samples that must not count
+// as steady with NaN (an entry after a NaN sample is placed at the first sample inside).
 #include <optional>
 #include <span>
 #include <vector>
@@ -19,8 +22,12 @@ struct SteadyCriterion {
 };
 
 struct Plateau {
-  double detected; // s, the first time the window criterion holds for every series
-  double start;    // s, when the last series entered its final band: the development time
+  double detected;     // s, the first time the window criterion holds for every series
+  double start;        // s, when the last series entered its final band: the development time
+  double first_sample; // s, the first sample of the plateau (start <= first_sample)
+  // s, the interval between the samples the entry lies between (0: in the band from the first
+  // sample on): the resolution of `start`.
+  double resolution;
 };
 
 // Looks for the first plateau shared by all `series` (each sampled at `times`, increasing),

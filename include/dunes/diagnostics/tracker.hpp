@@ -46,11 +46,14 @@ struct PhaseSummary {
   double start = 0.0, end = 0.0; // s
   bool steady = false;
   double development_time = 0.0; // s from the phase start to the plateau start (T_dev, T_rev)
-  double detected_at = 0.0;      // s from the phase start
-  double L_eq = 0.0;             // m, the dune length at the end of the phase
-  double t_c = 0.0;              // s, with L_eq
-  DuneSample last;               // the last sample of the phase
-  DuneSample developed;          // the sample at the plateau start (the last one if none)
+  // s, the interval between the diagnostics samples the plateau's start was interpolated
+  // between (0: steady from the phase's start): the resolution of development_time
+  double development_resolution = 0.0;
+  double detected_at = 0.0; // s from the phase start
+  double L_eq = 0.0;        // m, the dune length at the end of the phase
+  double t_c = 0.0;         // s, with L_eq
+  DuneSample last;          // the last sample of the phase
+  DuneSample developed;     // the sample at the plateau start (the last one if none)
 };
 
 // The fields of a sample and of a phase's summary, for checkpoints.

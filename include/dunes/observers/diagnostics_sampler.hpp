@@ -30,7 +30,9 @@ public:
   DiagnosticsSampler& operator=(const DiagnosticsSampler&) = delete;
 
   // Registers with the simulation: a phase start begins the tracker's phase, every step updates
-  // it, and a sample is taken every diagnostics.every.
+  // it, and a sample is taken every diagnostics.every (counted from the run's start), or without
+  // one (0) every t_c / samples_per_tc of each phase from its start (phase_time_scale when the
+  // phase starts).
   void attach(Simulation& sim);
 
   // The tracker's sample of the state: its last one when taken at the state's time, else a new
@@ -38,6 +40,13 @@ public:
   const DuneSample& sample_now(const Simulation& s);
   // The shape of the followed dune in the state.
   DuneShape shape_now(const Simulation& s);
+  // t_c (s) of the current phase's drive for the followed dune in the state (physics.md §8.1).
+  double phase_time_scale(const Simulation& s);
+  // The default sampling: this many samples per t_c of the phase, so that the development time
+  // (about 0.1 t_c in the flume) is interpolated between samples 0.1 % of t_c apart.
+  static constexpr double samples_per_tc = 1000.0;
+  // The interval (s) of the current phase's samples.
+  double sample_interval(const Simulation& s);
   // The planform of the bed in the state (a sliced bed's horns and width).
   Planform planform(const Simulation& s) const;
 

@@ -70,6 +70,10 @@ public:
   // Calls `f` at the start, at every multiple of `interval` (s of simulated time, landed on
   // exactly), at the end of every phase and at the end.
   void every(double interval, Callback f);
+  // The same with an interval that `interval_of` sets when each phase starts (after its flow
+  // and its end are set, before the phase-start callbacks), counted from the phase's start.
+  using Interval = std::function<double(const Simulation&)>;
+  void every_phase(Interval interval_of, Callback f);
   // Calls `f` every `seconds` of wall-clock time.
   void every_wall(double seconds, Callback f);
   // Calls `f` after every step (cheap observers only).
@@ -126,6 +130,7 @@ private:
     double origin = 0.0; // next = origin + count * interval, free of accumulated round-off
     long count = 0;
     double last = -std::numeric_limits<double>::infinity(); // time of the last call
+    Interval interval_of = {}; // set: the interval is set anew when each phase starts
   };
   void follow_dune();         // moves the frame after a step (settings_.follow_centre)
   bool run_phase(bool first); // true: ended by a stop request
