@@ -170,13 +170,31 @@ TEST(Cli, CompareRunsTheThreeFidelities) {
       write_scene("c3d.toml", "[grid]\nnx = 64\nlength = 1.0\n[slices]\nny = 8\nwidth = 0.2\n"
                               "[initial]\nshape = \"cone\"\nheight = 0.02\nradius = 0.1\n"
                               "[time]\nduration = 1\n[output]\nevery = 1\n");
+  fs::remove_all(scratch() / "compare");
   const auto r = run("compare " + two.string() + " " + three.string() + " -o " +
                      (scratch() / "compare").string());
   EXPECT_EQ(r.status, 0) << r.output;
   for (const char* row : {"2D profile", "sliced 3D", "full 3D", "T_dev/t_c", "wall (s)"})
     EXPECT_NE(r.output.find(row), std::string::npos) << row << "\n" << r.output;
   EXPECT_TRUE(fs::exists(scratch() / "compare" / "full_3D.nc"));
+  // Phases that end before the dune is steady say so; no NaN.
+  EXPECT_NE(r.output.find("not steady"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("nan"), std::string::npos) << r.output;
+  // Its outputs are there: refused before anything runs, replaced with --overwrite.
+  const auto again = run("compare " + two.string() + " " + three.string() + " -o " +
+                         (scratch() / "compare").string());
+  EXPECT_EQ(again.status, 2) << again.output;
+  EXPECT_NE(again.output.find("2D_profile.nc: an output of an earlier compare is there; "
+                              "--overwrite replaces it"),
+            std::string::npos)
+      << again.output;
+  EXPECT_EQ(again.output.find("fidelity"), std::string::npos) << again.output; // nothing ran
+  EXPECT_EQ(run("compare " + two.string() + " " + three.string() + " --fidelities 2d -o " +
+                (scratch() / "compare").string() + " --overwrite")
+                .status,
+            0);
   // A chosen subset, the 3D runs on their own grid.
+  fs::remove_all(scratch() / "compare_some");
   const auto some = run("compare " + two.string() + " " + three.string() +
                         " --fidelities 2d,sliced --set-3d slices.ny=4 -o " +
                         (scratch() / "compare_some").string());

@@ -1,6 +1,7 @@
 #include "compare_command.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -23,10 +24,39 @@ std::unique_ptr<CompareCommand> add_compare_command(CLI::App& app) {
       ->check(CLI::IsMember({"2d", "sliced", "full"}))
       ->delimiter(',');
   c->app->add_option("-o,--output-dir", c->dir, "directory of the outputs");
+  c->app->add_flag("--overwrite", c->overwrite, "replace the outputs of an earlier compare");
   return c;
 }
 
+namespace {
+
+const char* label_of(const std::string& fidelity) {
+  return fidelity == "2d" ? "2D profile" : fidelity == "full" ? "full 3D" : "sliced 3D";
+}
+
+std::string output_of(const CompareCommand& c, const std::string& fidelity) {
+  std::string out = c.dir + "/" + label_of(fidelity) + ".nc";
+  std::replace(out.begin(), out.end(), ' ', '_');
+  return out;
+}
+
+// A number of the table, or why there is none: "not steady" when its phases are `present` (a
+// phase ended, at its guard or its duration, before the dune or its horns were steady), "-"
+// when the run has no such phase (or no horns).
+std::string cell(double value, bool present) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value);
+  return !std::isnan(value) ? text : present ? "not steady" : "-";
+}
+
+} // namespace
+
 int run_compare_command(const CompareCommand& c, const std::string& command_line) {
+  if (!c.overwrite) // refused before anything runs
+    for (const std::string& fidelity : c.fidelities)
+      if (std::filesystem::exists(output_of(c, fidelity)))
+        throw SceneError(output_of(c, fidelity) +
+                         ": an output of an earlier compare is there; --overwrite replaces it");
   std::filesystem::create_directories(c.dir);
   std::printf("%-11s %10s %10s %12s %15s %15s %15s %8s %10s %12s\n", "fidelity", "T_dev/t_c",
               "T_rev/t_c", "T_rev/T_dev", "horns T_dev/tc", "horns T_rev/tc", "horns rev/dev",
@@ -39,16 +69,20 @@ int run_compare_command(const CompareCommand& c, const std::string& command_line
       set.push_back(fidelity == "full" ? "slices.shear=full" : "slices.shear=slices");
     }
     const Scene scene = load_scene(flat ? c.scene_2d : c.scene_3d, set);
-    const char* label = flat ? "2D profile" : fidelity == "full" ? "full 3D" : "sliced 3D";
-    std::string out = c.dir + "/" + label + ".nc";
-    std::replace(out.begin(), out.end(), ' ', '_');
-    const RunSummary s = run_scene(scene, {out, true, command_line, false});
+    const RunSummary s =
+        run_scene(scene, {output_of(c, fidelity), c.overwrite, command_line, false});
     const CycleTimes t = cycle_times(s);
-    std::printf("%-11s %10.4g %10.4g %12.4g %15.4g %15.4g %15.4g %8zu %10ld %12.2f\n", label, t.dev,
-                t.rev, t.rev_over_dev, t.dev_horns, t.rev_horns, t.rev_over_dev_horns, s.cells,
-                s.steps, s.wall_seconds);
+    const bool dev = !s.phases.empty(), rev = reversal_phase(s.phases).has_value();
+    std::printf("%-11s %10s %10s %12s %15s %15s %15s %8zu %10ld %12.2f\n", label_of(fidelity),
+                cell(t.dev, dev).c_str(), cell(t.rev, rev).c_str(),
+                cell(t.rev_over_dev, dev && rev).c_str(), cell(t.dev_horns, !flat && dev).c_str(),
+                cell(t.rev_horns, !flat && rev).c_str(),
+                cell(t.rev_over_dev_horns, !flat && dev && rev).c_str(), s.cells, s.steps,
+                s.wall_seconds);
     std::fflush(stdout);
   }
+  std::printf("(not steady: the phase ended, at its max_duration guard or its duration, before the "
+              "dune was steady; -: no such phase, or no horns on a profile)\n");
   std::printf("outputs in %s/\n", c.dir.c_str());
   return 0;
 }

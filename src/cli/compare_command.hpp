@@ -15,6 +15,7 @@ struct CompareCommand {
   std::string scene_2d, scene_3d, dir = "out/compare";
   std::vector<std::string> overrides, overrides_3d;
   std::vector<std::string> fidelities{"2d", "sliced", "full"};
+  bool overwrite = false; // replace the outputs of an earlier compare
 };
 
 // Adds the subcommand to `app`; the options are parsed into the returned object.
