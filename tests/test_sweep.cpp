@@ -10,8 +10,13 @@
 #include <string>
 #include <sys/wait.h>
 
+#include <netcdf.h>
+
 #include "cli_runner.hpp"
+#include "dunes/app/run.hpp"
 #include "dunes/app/sweep.hpp"
+#include "dunes/io/checkpoint.hpp"
+#include "dunes/io/netcdf.hpp"
 #include "dunes/io/scene.hpp"
 
 namespace fs = std::filesystem;
@@ -235,6 +240,21 @@ TEST(SweepFile, ShardsCoverEveryMemberOnce) {
   EXPECT_EQ(shard(10, 2, 3), (std::vector<std::size_t>{2, 5, 8}));
 }
 
+TEST(SweepIndex, NumbersAreWrittenInTheShortestTextThatReadsBack) {
+  const auto dir = scratch("index_text");
+  const Spec spec = parsed(dir, "scene = \"tiny.toml\"\noutput_dir = \"" + (dir / "out").string() +
+                                    "\"\n[[axis]]\nkey = \"flow.u_star\"\nvalues = [0.1]\n");
+  Result r;
+  r.status = Status::done;
+  r.end_time = 76.7;
+  r.T_dev_over_tc = 0.1 + 0.2; // 0.30000000000000004: 17 digits are its shortest
+  write_index(spec, expand(spec), {r});
+  const std::string csv = read(dir / "out/index.csv");
+  EXPECT_NE(csv.find(",76.7,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",0.30000000000000004,"), std::string::npos) << csv;
+  EXPECT_EQ(csv.find("76.700000000000003"), std::string::npos) << csv;
+}
+
 TEST(SweepRun, BadSweepExitsTwoAndRunsNothing) {
   const auto dir = scratch("cli_bad");
   std::ofstream(dir / "sweep.toml") << "scene = \"tiny.toml\"\noutput_dir = \"" +
@@ -305,7 +325,60 @@ TEST(SweepRun, IndexFailedMemberAndResume) {
   EXPECT_EQ(gathered.status, 3) << gathered.output;
   const auto third = run_cli("sweep " + sweep + " --shard 0/2");
   EXPECT_NE(third.output.find("2 selected, 1 to run"), std::string::npos) << third.output;
+  // The hint names the command that gathers this sweep's index, its directory included.
+  EXPECT_NE(third.output.find("`dunes sweep " + sweep + " --gather` writes the index"),
+            std::string::npos)
+      << third.output;
   EXPECT_TRUE(fs::exists(out / "member_0002.nc"));
+}
+
+// An interrupted member leaves its output (.part) and a checkpoint (.part.ckpt), as a run
+// stopped by a signal does; the next attempt continues from there, and a finished member keeps
+// no checkpoint.
+TEST(SweepRun, AnInterruptedMemberResumesFromItsCheckpointAndAFinishedOneKeepsNone) {
+  const auto dir = scratch("resume");
+  const Spec spec = parsed(dir, "scene = \"tiny.toml\"\noutput_dir = \"" + (dir / "out").string() +
+                                    "\"\n[[axis]]\nkey = \"flow.u_star\"\nvalues = [0.1]\n");
+  const auto members = expand(spec);
+  const std::string out = member_path(spec, 0, 1, ".nc"), part = out + ".part";
+  fs::create_directories(spec.output_dir);
+  const dunes::Scene scene = dunes::load_scene(spec.scene_path, members[0].overrides);
+  dunes::RunOptions interrupted;
+  interrupted.output_path = part;
+  interrupted.progress = false;
+  interrupted.stop_at = 0.1; // s: stopped halfway through the development
+  ASSERT_TRUE(dunes::run_scene(scene, interrupted).interrupted);
+  const std::string checkpoint = dunes::checkpoint_path(scene.params, part);
+  ASSERT_TRUE(fs::exists(checkpoint));
+  // A mark in the interrupted attempt's first record: a continued output carries it on.
+  int id = -1, h = -1;
+  ASSERT_EQ(nc_open(part.c_str(), NC_WRITE, &id), NC_NOERR);
+  ASSERT_EQ(nc_inq_varid(id, "h", &h), NC_NOERR);
+  const std::size_t first[2] = {0, 0};
+  const double mark = 0.125;
+  ASSERT_EQ(nc_put_var1_double(id, h, first, &mark), NC_NOERR);
+  ASSERT_EQ(nc_close(id), NC_NOERR);
+
+  const Result resumed = run_member(spec, members[0], 1);
+  ASSERT_EQ(resumed.status, Status::done) << resumed.error;
+  ASSERT_TRUE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(checkpoint));
+  EXPECT_FALSE(fs::exists(out + ".ckpt"));
+  {
+    const dunes::nc::File file(out, dunes::nc::Mode::read);
+    double value = 0.0;
+    ASSERT_EQ(nc_get_var1_double(file.id(), file.variable("h"), first, &value), NC_NOERR);
+    EXPECT_EQ(value, mark); // continued, not started afresh
+  }
+  // The same numbers as a member run in one go.
+  const auto fresh_dir = scratch("resume_fresh");
+  const Spec fresh =
+      parsed(fresh_dir, "scene = \"tiny.toml\"\noutput_dir = \"" + (fresh_dir / "out").string() +
+                            "\"\n[[axis]]\nkey = \"flow.u_star\"\nvalues = [0.1]\n");
+  const Result whole = run_member(fresh, expand(fresh)[0], 1);
+  EXPECT_EQ(resumed.T_dev_over_tc, whole.T_dev_over_tc);
+  EXPECT_EQ(resumed.T_rev_over_T_dev, whole.T_rev_over_T_dev);
+  EXPECT_EQ(resumed.steps, whole.steps);
 }
 
 TEST(SweepRun, OutputsOfOtherParametersAreNotTakenForMembers) {

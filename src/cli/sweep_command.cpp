@@ -38,6 +38,17 @@ long mpi_world_size() {
   return size ? std::atol(size) : 0;
 }
 
+// The command that gathers the index of the sweep `o` runs: its file, output directory and
+// `--set`s (a member made with other overrides is not taken for one of this sweep).
+std::string gather_command(const SweepOptions& o) {
+  std::string command = "dunes sweep " + o.file;
+  if (!o.output_dir.empty())
+    command += " -o " + o.output_dir;
+  for (const auto& set : o.overrides)
+    command += " --set " + set;
+  return command + " --gather";
+}
+
 } // namespace
 
 CLI::App* add_sweep_command(CLI::App& app, SweepOptions& o) {
@@ -188,8 +199,8 @@ int run_sweep_command(const SweepOptions& o, int argc, char** argv) {
     const bool whole = o.shard.empty();
     const int status = finish_sweep(plan, recorded_results(plan), whole);
     if (!whole)
-      std::printf("shard %s finished; `dunes sweep %s --gather` writes the index\n",
-                  o.shard.c_str(), o.file.c_str());
+      std::printf("shard %s finished; `%s` writes the index\n", o.shard.c_str(),
+                  gather_command(o).c_str());
     return stop ? 128 + int(stop) : status;
   } catch (const SceneError& e) {
     std::fprintf(stderr, "dunes: error: %s\n", e.what());

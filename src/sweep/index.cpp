@@ -2,6 +2,7 @@
 #include <netcdf.h>
 
 #include <array>
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -31,11 +32,11 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
-// Round-trip text of a double: equal text means equal bits.
+// The shortest text that reads back to the same double: equal text means equal bits.
 std::string exact(double v) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
+  return {buffer, end};
 }
 
 // The swept keys of the sweep, each with whether it is numeric.

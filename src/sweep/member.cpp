@@ -10,6 +10,7 @@
 
 #include "dunes/app/run.hpp"
 #include "dunes/app/sweep.hpp"
+#include "dunes/io/checkpoint.hpp"
 #include "dunes/io/netcdf.hpp"
 #include "dunes/io/param_table.hpp"
 #include "dunes/io/scene.hpp"
@@ -91,6 +92,20 @@ void mark_done(const std::string& path, const Member& member, const Result& r) {
   check(nc_close(id), path, "closing");
 }
 
+// Whether an interrupted attempt left a checkpoint of this member's scene beside its output, to
+// continue from (a checkpoint of other parameters, or one without its output, is not).
+bool resumable(const std::string& checkpoint, const std::string& part, const Scene& scene) {
+  if (!fs::exists(checkpoint) || !fs::exists(part))
+    return false;
+  try {
+    read_checkpoint(checkpoint, scene);
+    return true;
+  } catch (const std::exception& e) {
+    std::printf("%s: not resumed (%s); the member starts afresh\n", checkpoint.c_str(), e.what());
+    return false;
+  }
+}
+
 } // namespace
 
 std::string member_path(const Spec& spec, std::size_t index, std::size_t members,
@@ -126,6 +141,8 @@ Result run_member(const Spec& spec, const Member& member, std::size_t members,
     RunOptions options;
     options.output_path = part;
     options.overwrite = true; // a .part is what an interrupted attempt left
+    const std::string checkpoint = checkpoint_path(scene.params, part);
+    options.restart = resumable(checkpoint, part, scene) ? checkpoint : "";
     options.command_line = "dunes sweep " + spec.path + " --member " +
                            std::to_string(member.index) + " (" + joined(member.overrides) + ")";
     options.progress = false;
@@ -137,6 +154,7 @@ Result run_member(const Spec& spec, const Member& member, std::size_t members,
     r.wall_seconds = elapsed();
     mark_done(part, member, r);
     fs::rename(part, out);
+    fs::remove(checkpoint); // the member is complete: nothing to resume
   } catch (const std::exception& e) {
     r = Result{};
     r.status = Status::failed;
