@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
 
@@ -265,4 +267,32 @@ TEST(Scene, AccuracyPresetsSetTheResolutionFromTheSaturationLength) {
   const std::string both = error_of("[grid]\nnx = 512\naccuracy = \"fast\"\n");
   EXPECT_MENTIONS(both, "grid.accuracy");
   EXPECT_MENTIONS(both, "give one or the other");
+}
+
+// One rule for relative paths: the working directory, except an input file named in the scene
+// file (initial.file), which is the scene folder's, so that a scene and its profile move together.
+TEST(Scene, APathTypedOnTheCommandLineIsTheWorkingDirectorysAndOneInTheSceneTheScenesFolders) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "dunes_scene_paths";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "scenes");
+  std::ofstream(dir / "scenes" / "profile.nc") << "stands in for a run's output";
+  std::ofstream(dir / "here.nc") << "stands in for a run's output";
+  std::ofstream(dir / "scenes" / "s.toml")
+      << "[initial]\nshape = \"file\"\nfile = \"profile.nc\"\n[output]\nfile = \"out.nc\"\n";
+  const fs::path before = fs::current_path();
+  fs::current_path(dir);
+  const Scene written = load_scene("scenes/s.toml");
+  EXPECT_EQ(written.params.initial.file, "scenes/profile.nc");
+  EXPECT_EQ(written.params.output.file, "out.nc"); // an output: the working directory's
+  const Scene typed = load_scene("scenes/s.toml", {"initial.file=here.nc"});
+  EXPECT_EQ(typed.params.initial.file, "here.nc");
+  std::string refusal;
+  try {
+    load_scene("scenes/s.toml", {"initial.file=profile.nc"}); // not in the working directory
+  } catch (const SceneError& e) {
+    refusal = e.what();
+  }
+  fs::current_path(before);
+  EXPECT_MENTIONS(refusal, "initial.file = \"profile.nc\": no such file");
 }

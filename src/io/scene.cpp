@@ -145,6 +145,8 @@ std::string resolved(const std::string& file, const std::filesystem::path& scene
 
 struct Checker {
   const Scene& scene;
+  // What the scene's input file (initial.file) is relative to: the scene's folder when the
+  // scene file names it, the working directory (empty) when --set does.
   std::filesystem::path scene_dir;
   std::vector<std::pair<std::string, Where>> locations; // where each explicit key was set
 
@@ -616,6 +618,8 @@ Scene parse_in(const std::string& text, const std::string& source,
     if (spec.name() == "flow.fluid")
       fail(w, "the fluid must be set in the scene file, where it selects the defaults");
     assign(spec, override_value(spec, item.substr(eq + 1), w), w);
+    if (spec.name() == "initial.file") // typed on the command line: the working directory's
+      checker.scene_dir.clear();
   }
 
   // With a mass (volume) the size not given follows from it (initial.cpp); its default must not
@@ -631,7 +635,7 @@ Scene parse_in(const std::string& text, const std::string& source,
     init.radius = 0.0;
   apply_accuracy(scene.params.model, checker);
   checker.run();
-  scene.params.initial.file = resolved(scene.params.initial.file, scene_dir);
+  scene.params.initial.file = resolved(scene.params.initial.file, checker.scene_dir);
   for (auto& phase : scene.params.schedule)
     if (phase.u_star < 0.0)
       phase.u_star = scene.params.model.flow.u_star;
