@@ -107,6 +107,10 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "check a scene, print its parameters and scales");
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
   check->add_option("--set", overrides, "override a parameter: section.key=value (repeatable)");
+  bool as_toml = false;
+  check->add_flag("--toml", as_toml,
+                  "print the effective scene as a scene file that reads back to the same "
+                  "parameters");
 
   const auto compare = dunes::cli::add_compare_command(app); // src/cli/compare_command.cpp
 
@@ -132,7 +136,9 @@ int main(int argc, char** argv) {
     const dunes::Scene scene = dunes::load_scene(scene_path, overrides);
     if (*check) {
       dunes::initial_bed(scene); // reads (and checks) an initial profile file
-      std::cout << dunes::describe_scene(scene);
+      std::cout << (as_toml ? dunes::scene_toml(scene) : dunes::describe_scene(scene));
+      for (const auto& warning : dunes::scene_warnings(scene))
+        std::fprintf(stderr, "dunes: warning: %s\n", warning.c_str());
       return 0;
     }
     std::signal(SIGINT, on_stop_signal);

@@ -81,5 +81,11 @@ CycleTimes cycle_times(const RunSummary& s);
 
 // What `dunes check` prints: the effective parameters and the derived scales.
 std::string describe_scene(const Scene& scene);
+// What `dunes check --toml` prints: the effective scene as a scene file that reads back to the
+// same parameters (initial.file absolute; keys derived from others, or not used, as comments).
+std::string scene_toml(const Scene& scene);
+// What `dunes check` warns of: a grid with fewer than 2 cells per saturation length, a moving
+// flow (or phase) below the transport threshold.
+std::vector<std::string> scene_warnings(const Scene& scene);
 
 } // namespace dunes
