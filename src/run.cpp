@@ -100,16 +100,6 @@ std::optional<Archive> restart_of(const Scene& scene, const RunOptions& options,
   return std::nullopt;
 }
 
-// The length of a schedule as far as it is known before the run (for the progress).
-double planned_duration(const std::vector<FlowPhaseParams>& schedule) {
-  double planned = 0.0;
-  for (const auto& sp : schedule)
-    planned += sp.end == PhaseEnd::steady     ? sp.max_duration
-               : sp.end == PhaseEnd::duration ? sp.duration
-                                              : 0.0;
-  return planned;
-}
-
 // What the summary of a run says once it has ended, beside its output and initial sand.
 void sum_up(RunSummary& summary, const Simulation& sim, std::size_t records,
             const PhaseBook& book) {
@@ -184,7 +174,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   if (restart)
     checkpoints.restore(*restart);
 
-  Progress progress(planned_duration(schedule), stderr);
+  Progress progress(
+      schedule, [&dune] { return dune.tracker().steady_fill(); }, stderr, options.progress_label);
   if (options.progress)
     sim.every_wall(p.output.progress_every, [&progress](Simulation& s) { progress.update(s); });
   sim.run();

@@ -177,6 +177,8 @@ TEST(Cli, CompareRunsTheThreeFidelities) {
   for (const char* row : {"2D profile", "sliced 3D", "full 3D", "T_dev/t_c", "wall (s)"})
     EXPECT_NE(r.output.find(row), std::string::npos) << row << "\n" << r.output;
   EXPECT_TRUE(fs::exists(scratch() / "compare" / "full_3D.nc"));
+  // Each run shows its progress (on stderr), named by its fidelity.
+  EXPECT_NE(r.output.find("full 3D: progress: finished at t = 1 s"), std::string::npos) << r.output;
   // Phases that end before the dune is steady say so; no NaN.
   EXPECT_NE(r.output.find("not steady"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("nan"), std::string::npos) << r.output;

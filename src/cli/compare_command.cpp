@@ -69,8 +69,9 @@ int run_compare_command(const CompareCommand& c, const std::string& command_line
       set.push_back(fidelity == "full" ? "slices.shear=full" : "slices.shear=slices");
     }
     const Scene scene = load_scene(flat ? c.scene_2d : c.scene_3d, set);
-    const RunSummary s =
-        run_scene(scene, {output_of(c, fidelity), c.overwrite, command_line, false});
+    RunOptions options{output_of(c, fidelity), c.overwrite, command_line, true};
+    options.progress_label = label_of(fidelity); // on stderr, the table on stdout
+    const RunSummary s = run_scene(scene, options);
     const CycleTimes t = cycle_times(s);
     const bool dev = !s.phases.empty(), rev = reversal_phase(s.phases).has_value();
     std::printf("%-11s %10s %10s %12s %15s %15s %15s %8zu %10ld %12.2f\n", label_of(fidelity),

@@ -89,9 +89,11 @@ const DuneSample& DuneTracker::sample(double time, std::span<const double> h, in
   return samples_.back();
 }
 
-std::optional<Plateau> DuneTracker::plateau() const {
-  std::vector<double> times;
-  std::vector<std::vector<double>> series(3);
+DuneTracker::PhaseSeries DuneTracker::phase_series() const {
+  PhaseSeries out;
+  auto& times = out.times;
+  auto& series = out.series;
+  series.resize(3);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t k = phase_first_sample_; k < samples_.size(); ++k) {
     const DuneSample& s = samples_[k];
@@ -102,11 +104,24 @@ std::optional<Plateau> DuneTracker::plateau() const {
     // length) with it: its sand must be steady too. On a ring this always holds.
     series[2].push_back(s.sand);
   }
-  if (times.empty() || !std::isfinite(samples_.back().t_c))
+  out.criterion = {settings_.steady_window_tc * samples_.back().t_c, settings_.steady_tolerance};
+  return out;
+}
+
+std::optional<Plateau> DuneTracker::plateau() const {
+  if (samples_.size() <= phase_first_sample_ || !std::isfinite(samples_.back().t_c))
     return std::nullopt;
-  const SteadyCriterion c{settings_.steady_window_tc * samples_.back().t_c,
-                          settings_.steady_tolerance};
-  return find_plateau(times, series, c, phase_start_);
+  const PhaseSeries p = phase_series();
+  return find_plateau(p.times, p.series, p.criterion, phase_start_);
+}
+
+double DuneTracker::steady_fill() const {
+  if (plateau_)
+    return 1.0;
+  if (samples_.size() <= phase_first_sample_ || !std::isfinite(samples_.back().t_c))
+    return 0.0;
+  const PhaseSeries p = phase_series();
+  return band_fill(p.times, p.series, p.criterion, phase_start_);
 }
 
 bool DuneTracker::steady_now() {

@@ -31,6 +31,7 @@ struct RunOptions {
   std::string restart = {};
   // Called after every step, before the run's own checks (tests break the state with it).
   std::function<void(Simulation&)> after_step = {};
+  std::string progress_label = {}; // put before each progress line (may be empty)
 };
 
 struct RunSummary {

@@ -36,4 +36,10 @@ std::optional<Plateau> find_plateau(std::span<const double> times,
                                     std::span<const std::vector<double>> series,
                                     const SteadyCriterion& criterion, double from);
 
+// How full the window is: the time over which every series has stayed in the band around its
+// settled value up to the newest sample, over the window (0 to 1; 1 once the window is covered,
+// which is when a plateau can be found). For the progress of a steady phase.
+double band_fill(std::span<const double> times, std::span<const std::vector<double>> series,
+                 const SteadyCriterion& criterion, double from);
+
 } // namespace dunes

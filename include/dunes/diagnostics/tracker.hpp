@@ -78,12 +78,22 @@ public:
   // Whether the current phase has reached its plateau (checked against the samples so far).
   bool steady_now();
   std::optional<Plateau> plateau() const;
+  // How full the current phase's steady window is (band_fill; 1 once steady).
+  double steady_fill() const;
   const std::vector<DuneSample>& samples() const { return samples_; }
   double time_scale(double length) const; // t_c (s) of the current flow for a dune length (m)
   // Saves or loads everything it has followed so far (for checkpoints).
   void serialize(Archive& a);
 
 private:
+  // The current phase's samples of the series the steady criterion follows, and the criterion
+  // (window from the newest sample's t_c).
+  struct PhaseSeries {
+    std::vector<double> times;
+    std::vector<std::vector<double>> series;
+    SteadyCriterion criterion{};
+  };
+  PhaseSeries phase_series() const; // needs a sample of the phase
   Grid1D grid_;
   std::vector<double> floor_;
   TrackerSettings settings_;
