@@ -103,3 +103,6 @@ if(TARGET dunes-mpi)
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(sweep_mpi PROPERTIES TIMEOUT 120)
 endif()
+
+# LICENSE, CITATION.cff and CHANGELOG.md against each other and the project's version (< 1 s).
+add_test(NAME project_files COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/project_files.py ${PROJECT_SOURCE_DIR})
