@@ -75,10 +75,8 @@ std::vector<Phase> phases_of(const std::vector<FlowPhaseParams>& schedule,
       break;
     case PhaseEnd::duration_tc:
       // t_c of this phase's flow for the dune it starts from.
-      ph.duration = [sp, &dune](const Simulation& s) {
-        const TrackerSettings& ts = dune.settings();
-        return sp.duration_tc * time_scale_tc(dune.shape_now(s).length, ts.density_ratio,
-                                              ts.diameter, sp.u_star, ts.u_threshold_tc);
+      ph.duration = [d = sp.duration_tc, &dune](const Simulation& s) {
+        return d * dune.phase_time_scale(s);
       };
       break;
     case PhaseEnd::steady:
@@ -102,16 +100,6 @@ std::optional<Archive> restart_of(const Scene& scene, const RunOptions& options,
     throw SceneError(checkpoint + ": a checkpoint of an earlier run is there; --restart " +
                      checkpoint + " continues that run, --overwrite starts afresh");
   return std::nullopt;
-}
-
-// The length of a schedule as far as it is known before the run (for the progress).
-double planned_duration(const std::vector<FlowPhaseParams>& schedule) {
-  double planned = 0.0;
-  for (const auto& sp : schedule)
-    planned += sp.end == PhaseEnd::steady     ? sp.max_duration
-               : sp.end == PhaseEnd::duration ? sp.duration
-                                              : 0.0;
-  return planned;
 }
 
 // What the summary of a run says once it has ended, beside its output and initial sand.
@@ -197,7 +185,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   if (restart)
     checkpoints.restore(*restart);
 
-  Progress progress(planned_duration(schedule), stderr);
+  Progress progress(
+      schedule, [&dune] { return dune.tracker().steady_fill(); }, stderr, options.progress_label);
   if (options.progress)
     sim.every_wall(p.output.progress_every, [&progress](Simulation& s) { progress.update(s); });
   try {

@@ -148,19 +148,58 @@ TEST(Cli, RunPrintsTheReversalOfTheFirstLaterPhaseAgainstTheFirstFlowOnly) {
   EXPECT_EQ(r.output.find("T_rev"), std::string::npos) << r.output;
 }
 
+// T is interpolated between diagnostics samples: the summary and the attributes say how far apart.
+TEST(Cli, RunGivesTheDevelopmentTimeWithItsResolution) {
+  const std::string scene = "[grid]\nnx = 128\nlength = 1.0\n[initial]\nshape = \"heap\"\n"
+                            "height = 0.02\nlength = 0.2\n[output]\nevery = 1\n"
+                            "[diagnostics]\nevery = 0.25\n[[flow.phase]]\ndirection = 1\n"
+                            "steady = true\nmax_duration = 12\n[[flow.phase]]\ndirection = -1\n"
+                            "steady = true\nmax_duration = 12\n";
+  const fs::path out = scratch() / "resolution.nc";
+  const auto r = run("run " + write_scene("resolution.toml", scene).string() +
+                     " -q --overwrite -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("dT(s)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("interpolated between samples 0.25 s and 0.25 s apart"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(dunes::test::global_attribute(out.string(), "phase1_development_time_resolution"),
+            0.25);
+}
+
 TEST(Cli, CompareRunsTheThreeFidelities) {
   const fs::path two = write_scene("c2d.toml", tiny);
   const fs::path three =
       write_scene("c3d.toml", "[grid]\nnx = 64\nlength = 1.0\n[slices]\nny = 8\nwidth = 0.2\n"
                               "[initial]\nshape = \"cone\"\nheight = 0.02\nradius = 0.1\n"
                               "[time]\nduration = 1\n[output]\nevery = 1\n");
+  fs::remove_all(scratch() / "compare");
   const auto r = run("compare " + two.string() + " " + three.string() + " -o " +
                      (scratch() / "compare").string());
   EXPECT_EQ(r.status, 0) << r.output;
   for (const char* row : {"2D profile", "sliced 3D", "full 3D", "T_dev/t_c", "wall (s)"})
     EXPECT_NE(r.output.find(row), std::string::npos) << row << "\n" << r.output;
   EXPECT_TRUE(fs::exists(scratch() / "compare" / "full_3D.nc"));
+  // Each run shows its progress (on stderr), named by its fidelity.
+  EXPECT_NE(r.output.find("full 3D: progress: finished at t = 1 s"), std::string::npos) << r.output;
+  // Phases that end before the dune is steady say so; no NaN.
+  EXPECT_NE(r.output.find("not steady"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("nan"), std::string::npos) << r.output;
+  // Its outputs are there: refused before anything runs, replaced with --overwrite.
+  const auto again = run("compare " + two.string() + " " + three.string() + " -o " +
+                         (scratch() / "compare").string());
+  EXPECT_EQ(again.status, 2) << again.output;
+  EXPECT_NE(again.output.find("2D_profile.nc: an output of an earlier compare is there; "
+                              "--overwrite replaces it"),
+            std::string::npos)
+      << again.output;
+  EXPECT_EQ(again.output.find("fidelity"), std::string::npos) << again.output; // nothing ran
+  EXPECT_EQ(run("compare " + two.string() + " " + three.string() + " --fidelities 2d -o " +
+                (scratch() / "compare").string() + " --overwrite")
+                .status,
+            0);
   // A chosen subset, the 3D runs on their own grid.
+  fs::remove_all(scratch() / "compare_some");
   const auto some = run("compare " + two.string() + " " + three.string() +
                         " --fidelities 2d,sliced --set-3d slices.ny=4 -o " +
                         (scratch() / "compare_some").string());

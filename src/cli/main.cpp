@@ -47,15 +47,17 @@ const char* direction_name(int d) {
 }
 
 void print_phases(const std::vector<dunes::PhaseSummary>& phases) {
-  std::printf("phase  flow     u*(m/s)  duration(s)  steady  T(s)     L_eq(m)  t_c(s)   T/t_c   "
-              "Z(m)     Z/L     Ls/L   static(never-eroded)  static(overlap)\n");
-  std::printf("(shape at the end of each phase; static fractions when the plateau began)\n");
+  std::printf("phase  flow     u*(m/s)  duration(s)  steady  T(s)     dT(s)     L_eq(m)  t_c(s)   "
+              "T/t_c   Z(m)     Z/L     Ls/L   static(never-eroded)  static(overlap)\n");
+  std::printf("(shape at the end of each phase; static fractions when the plateau began; T "
+              "interpolated between diagnostics samples dT apart)\n");
   for (const auto& p : phases) {
     const double T = p.development_time;
-    std::printf("%-6zu %-8s %-8.4g %-12.6g %-7s %-8.4g %-8.4g %-8.4g %-7.3f %-8.4g %-7.4f %-6.3f "
-                "%-21.3f %.3f\n",
+    std::printf("%-6zu %-8s %-8.4g %-12.6g %-7s %-8.4g %-9.3g %-8.4g %-8.4g %-7.3f %-8.4g %-7.4f "
+                "%-6.3f %-21.3f %.3f\n",
                 p.index + 1, direction_name(p.direction), p.u_star, p.end - p.start,
-                p.steady ? "yes" : "no", p.steady ? T : NAN, p.L_eq, p.t_c,
+                p.steady ? "yes" : "no", p.steady ? T : NAN,
+                p.steady ? p.development_resolution : NAN, p.L_eq, p.t_c,
                 p.steady ? T / p.t_c : NAN, p.last.shape.height, p.last.Z_over_L,
                 p.last.Lstoss_over_L, p.developed.never_eroded, p.developed.overlap);
   }
@@ -68,8 +70,9 @@ void print_summary(const dunes::RunSummary& s) {
   const dunes::CycleTimes c = dunes::cycle_times(s);
   const auto reversal = dunes::reversal_phase(s.phases);
   if (reversal && s.phases.front().steady && s.phases[*reversal].steady)
-    std::printf("T_dev/t_c = %.3f, T_rev/t_c = %.3f, T_rev/T_dev = %.3f\n", c.dev, c.rev,
-                c.rev_over_dev);
+    std::printf("T_dev/t_c = %.3f, T_rev/t_c = %.3f, T_rev/T_dev = %.3f (T_dev and T_rev "
+                "interpolated between samples %.3g s and %.3g s apart)\n",
+                c.dev, c.rev, c.rev_over_dev, c.dev_resolution, c.rev_resolution);
   if (!std::isnan(c.dev_horns) || !std::isnan(c.rev_horns))
     std::printf("from the horn length: T_dev/t_c = %.3f, T_rev/t_c = %.3f\n", c.dev_horns,
                 c.rev_horns);
@@ -106,6 +109,10 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "check a scene, print its parameters and scales");
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
   check->add_option("--set", overrides, "override a parameter: section.key=value (repeatable)");
+  bool as_toml = false;
+  check->add_flag("--toml", as_toml,
+                  "print the effective scene as a scene file that reads back to the same "
+                  "parameters");
 
   const auto compare = dunes::cli::add_compare_command(app); // src/cli/compare_command.cpp
 
@@ -135,7 +142,9 @@ int main(int argc, char** argv) {
     run_checkpoint = dunes::checkpoint_path(scene.params, run_output);
     if (*check) {
       dunes::initial_bed(scene); // reads (and checks) an initial profile file
-      std::cout << dunes::describe_scene(scene);
+      std::cout << (as_toml ? dunes::scene_toml(scene) : dunes::describe_scene(scene));
+      for (const auto& warning : dunes::scene_warnings(scene))
+        std::fprintf(stderr, "dunes: warning: %s\n", warning.c_str());
       return 0;
     }
     if (output_option->count() > 0 && output_path.empty())

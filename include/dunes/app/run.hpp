@@ -31,6 +31,7 @@ struct RunOptions {
   std::string restart = {};
   // Called after every step, before the run's own checks (tests break the state with it).
   std::function<void(Simulation&)> after_step = {};
+  std::string progress_label = {}; // put before each progress line (may be empty)
 };
 
 struct RunSummary {
@@ -73,10 +74,19 @@ struct CycleTimes {
   double dev_horns = std::numeric_limits<double>::quiet_NaN();
   double rev_horns = std::numeric_limits<double>::quiet_NaN();
   double rev_over_dev_horns = std::numeric_limits<double>::quiet_NaN(); // (s / s)
+  // s: the intervals between the diagnostics samples T_dev and T_rev were interpolated between
+  double dev_resolution = std::numeric_limits<double>::quiet_NaN();
+  double rev_resolution = std::numeric_limits<double>::quiet_NaN();
 };
 CycleTimes cycle_times(const RunSummary& s);
 
 // What `dunes check` prints: the effective parameters and the derived scales.
 std::string describe_scene(const Scene& scene);
+// What `dunes check --toml` prints: the effective scene as a scene file that reads back to the
+// same parameters (initial.file absolute; keys derived from others, or not used, as comments).
+std::string scene_toml(const Scene& scene);
+// What `dunes check` warns of: a grid with fewer than 2 cells per saturation length, a moving
+// flow (or phase) below the transport threshold.
+std::vector<std::string> scene_warnings(const Scene& scene);
 
 } // namespace dunes

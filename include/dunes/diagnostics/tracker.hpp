@@ -46,11 +46,14 @@ struct PhaseSummary {
   double start = 0.0, end = 0.0; // s
   bool steady = false;
   double development_time = 0.0; // s from the phase start to the plateau start (T_dev, T_rev)
-  double detected_at = 0.0;      // s from the phase start
-  double L_eq = 0.0;             // m, the dune length at the end of the phase
-  double t_c = 0.0;              // s, with L_eq
-  DuneSample last;               // the last sample of the phase
-  DuneSample developed;          // the sample at the plateau start (the last one if none)
+  // s, the interval between the diagnostics samples the plateau's start was interpolated
+  // between (0: steady from the phase's start): the resolution of development_time
+  double development_resolution = 0.0;
+  double detected_at = 0.0; // s from the phase start
+  double L_eq = 0.0;        // m, the dune length at the end of the phase
+  double t_c = 0.0;         // s, with L_eq
+  DuneSample last;          // the last sample of the phase
+  DuneSample developed;     // the sample at the plateau start (the last one if none)
 };
 
 // The fields of a sample and of a phase's summary, for checkpoints.
@@ -75,12 +78,22 @@ public:
   // Whether the current phase has reached its plateau (checked against the samples so far).
   bool steady_now();
   std::optional<Plateau> plateau() const;
+  // How full the current phase's steady window is (band_fill; 1 once steady).
+  double steady_fill() const;
   const std::vector<DuneSample>& samples() const { return samples_; }
   double time_scale(double length) const; // t_c (s) of the current flow for a dune length (m)
   // Saves or loads everything it has followed so far (for checkpoints).
   void serialize(Archive& a);
 
 private:
+  // The current phase's samples of the series the steady criterion follows, and the criterion
+  // (window from the newest sample's t_c).
+  struct PhaseSeries {
+    std::vector<double> times;
+    std::vector<std::vector<double>> series;
+    SteadyCriterion criterion{};
+  };
+  PhaseSeries phase_series() const; // needs a sample of the phase
   Grid1D grid_;
   std::vector<double> floor_;
   TrackerSettings settings_;
