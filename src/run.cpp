@@ -9,6 +9,7 @@
 #include "dunes/base/frame.hpp"
 #include "dunes/diagnostics/timescale.hpp"
 #include "dunes/io/checkpoint.hpp"
+#include "dunes/io/files.hpp"
 #include "dunes/io/output.hpp"
 #include "dunes/io/profile_reader.hpp"
 #include "dunes/observers/checkpointer.hpp"
@@ -74,10 +75,8 @@ std::vector<Phase> phases_of(const std::vector<FlowPhaseParams>& schedule,
       break;
     case PhaseEnd::duration_tc:
       // t_c of this phase's flow for the dune it starts from.
-      ph.duration = [sp, &dune](const Simulation& s) {
-        const TrackerSettings& ts = dune.settings();
-        return sp.duration_tc * time_scale_tc(dune.shape_now(s).length, ts.density_ratio,
-                                              ts.diameter, sp.u_star, ts.u_threshold_tc);
+      ph.duration = [d = sp.duration_tc, &dune](const Simulation& s) {
+        return d * dune.phase_time_scale(s);
       };
       break;
     case PhaseEnd::steady:
@@ -93,23 +92,14 @@ std::vector<Phase> phases_of(const std::vector<FlowPhaseParams>& schedule,
 // The checkpoint a run continues from, read and checked before the output is touched; none for
 // a fresh run, which refuses to replace an earlier run's checkpoint unless told to overwrite.
 std::optional<Archive> restart_of(const Scene& scene, const RunOptions& options,
-                                  const std::string& checkpoint) {
+                                  const std::string& checkpoint, std::string& run_id) {
   if (!options.restart.empty())
-    return read_checkpoint(options.restart, scene);
+    return read_checkpoint(options.restart, scene, &run_id);
+  run_id = new_run_id();
   if (!options.overwrite && std::filesystem::exists(checkpoint))
     throw SceneError(checkpoint + ": a checkpoint of an earlier run is there; --restart " +
                      checkpoint + " continues that run, --overwrite starts afresh");
   return std::nullopt;
-}
-
-// The length of a schedule as far as it is known before the run (for the progress).
-double planned_duration(const std::vector<FlowPhaseParams>& schedule) {
-  double planned = 0.0;
-  for (const auto& sp : schedule)
-    planned += sp.end == PhaseEnd::steady     ? sp.max_duration
-               : sp.end == PhaseEnd::duration ? sp.duration
-                                              : 0.0;
-  return planned;
 }
 
 // What the summary of a run says once it has ended, beside its output and initial sand.
@@ -146,11 +136,20 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   summary.output_path = options.output_path.empty() ? p.output.file : options.output_path;
   summary.initial_volume = sand_volume(bed.h, bed.floor, grid.dx * model.slice_width());
   const std::string checkpoint = checkpoint_path(p, summary.output_path);
-  std::optional<Archive> restart = restart_of(scene, options, checkpoint);
+  check_run_files(
+      scene, {summary.output_path, options.output_path.empty() ? "output.file" : "-o", checkpoint,
+              p.output.checkpoint_file.empty() ? "checkpoint" : "output.checkpoint_file",
+              options.restart, options.overwrite || !options.restart.empty()});
+  std::string run_id;
+  std::optional<Archive> restart = restart_of(scene, options, checkpoint, run_id);
   OutputWriter output(summary.output_path, grid, bed.floor, scene,
                       {options.command_line, options.overwrite, restart.has_value(),
-                       restart ? RecordWriter::records_in(*restart) : 0},
+                       restart ? RecordWriter::records_in(*restart) : 0, run_id},
                       model.slices(), p.model.slices.width);
+  // A fresh run replaced the output: the checkpoint of the run it replaced goes with it (it would
+  // continue records that are gone).
+  if (!restart)
+    std::filesystem::remove(checkpoint);
 
   const SimulationSettings settings = simulation_settings(p, bed);
   State state;
@@ -176,7 +175,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
       summary.interrupted = true;
     }
   });
-  Checkpointer checkpoints(sim, checkpoint, scene);
+  Checkpointer checkpoints(sim, checkpoint, scene, run_id);
   checkpoints.keep(dune);
   checkpoints.keep(records);
   checkpoints.keep(book);
@@ -186,10 +185,19 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   if (restart)
     checkpoints.restore(*restart);
 
-  Progress progress(planned_duration(schedule), stderr);
+  Progress progress(
+      schedule, [&dune] { return dune.tracker().steady_fill(); }, stderr, options.progress_label);
   if (options.progress)
     sim.every_wall(p.output.progress_every, [&progress](Simulation& s) { progress.update(s); });
-  sim.run();
+  try {
+    sim.run();
+  } catch (const nc::WriteError&) {
+    throw;
+  } catch (...) { // the guard's final record is in the output: it must be closed whole
+    output.close();
+    throw;
+  }
+  output.close();
   if (options.progress)
     progress.finish(sim);
 

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <signal.h>
 #include <sstream>
 #include <string>
@@ -94,7 +95,9 @@ TEST(Cli, RunWritesOutputAndNeverOverwritesSilently) {
   const auto size = fs::file_size(out);
   r = run("run " + scene.string() + " -q -o " + out.string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("File exists"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(out.string() + "\": exists; use --overwrite to replace it"),
+            std::string::npos)
+      << r.output;
   EXPECT_EQ(fs::file_size(out), size);
   r = run("run " + scene.string() + " -q --overwrite -o " + out.string());
   EXPECT_EQ(r.status, 0) << r.output;
@@ -145,19 +148,58 @@ TEST(Cli, RunPrintsTheReversalOfTheFirstLaterPhaseAgainstTheFirstFlowOnly) {
   EXPECT_EQ(r.output.find("T_rev"), std::string::npos) << r.output;
 }
 
+// T is interpolated between diagnostics samples: the summary and the attributes say how far apart.
+TEST(Cli, RunGivesTheDevelopmentTimeWithItsResolution) {
+  const std::string scene = "[grid]\nnx = 128\nlength = 1.0\n[initial]\nshape = \"heap\"\n"
+                            "height = 0.02\nlength = 0.2\n[output]\nevery = 1\n"
+                            "[diagnostics]\nevery = 0.25\n[[flow.phase]]\ndirection = 1\n"
+                            "steady = true\nmax_duration = 12\n[[flow.phase]]\ndirection = -1\n"
+                            "steady = true\nmax_duration = 12\n";
+  const fs::path out = scratch() / "resolution.nc";
+  const auto r = run("run " + write_scene("resolution.toml", scene).string() +
+                     " -q --overwrite -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("dT(s)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("interpolated between samples 0.25 s and 0.25 s apart"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(dunes::test::global_attribute(out.string(), "phase1_development_time_resolution"),
+            0.25);
+}
+
 TEST(Cli, CompareRunsTheThreeFidelities) {
   const fs::path two = write_scene("c2d.toml", tiny);
   const fs::path three =
       write_scene("c3d.toml", "[grid]\nnx = 64\nlength = 1.0\n[slices]\nny = 8\nwidth = 0.2\n"
                               "[initial]\nshape = \"cone\"\nheight = 0.02\nradius = 0.1\n"
                               "[time]\nduration = 1\n[output]\nevery = 1\n");
+  fs::remove_all(scratch() / "compare");
   const auto r = run("compare " + two.string() + " " + three.string() + " -o " +
                      (scratch() / "compare").string());
   EXPECT_EQ(r.status, 0) << r.output;
   for (const char* row : {"2D profile", "sliced 3D", "full 3D", "T_dev/t_c", "wall (s)"})
     EXPECT_NE(r.output.find(row), std::string::npos) << row << "\n" << r.output;
   EXPECT_TRUE(fs::exists(scratch() / "compare" / "full_3D.nc"));
+  // Each run shows its progress (on stderr), named by its fidelity.
+  EXPECT_NE(r.output.find("full 3D: progress: finished at t = 1 s"), std::string::npos) << r.output;
+  // Phases that end before the dune is steady say so; no NaN.
+  EXPECT_NE(r.output.find("not steady"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("nan"), std::string::npos) << r.output;
+  // Its outputs are there: refused before anything runs, replaced with --overwrite.
+  const auto again = run("compare " + two.string() + " " + three.string() + " -o " +
+                         (scratch() / "compare").string());
+  EXPECT_EQ(again.status, 2) << again.output;
+  EXPECT_NE(again.output.find("2D_profile.nc: an output of an earlier compare is there; "
+                              "--overwrite replaces it"),
+            std::string::npos)
+      << again.output;
+  EXPECT_EQ(again.output.find("fidelity"), std::string::npos) << again.output; // nothing ran
+  EXPECT_EQ(run("compare " + two.string() + " " + three.string() + " --fidelities 2d -o " +
+                (scratch() / "compare").string() + " --overwrite")
+                .status,
+            0);
   // A chosen subset, the 3D runs on their own grid.
+  fs::remove_all(scratch() / "compare_some");
   const auto some = run("compare " + two.string() + " " + three.string() +
                         " --fidelities 2d,sliced --set-3d slices.ny=4 -o " +
                         (scratch() / "compare_some").string());
@@ -339,4 +381,290 @@ TEST(Cli, TheGuardExitsWithStatusFourAndKeepsTheLastGoodState) {
   EXPECT_EQ(more.status, 0) << more.output;
   EXPECT_EQ(summary_lines(more.output), summary_lines(uninterrupted.output));
   EXPECT_EQ(dunes::test::bitwise_difference(whole.string(), out.string()), "");
+}
+
+namespace {
+
+// A run of `tiny` with `args`, whose output and checkpoint go to scratch()/`name`.nc(.ckpt).
+dunes::test::CliResult run_tiny(const std::string& name, const std::string& args) {
+  return run("run " + write_scene(name + ".toml", tiny).string() + " -q " + args);
+}
+
+} // namespace
+
+TEST(Cli, ACheckpointPathThatIsTheOutputTheSceneTheInitialFileOrADirectoryIsRefused) {
+  const fs::path out = scratch() / "refused.nc";
+  const fs::path scene = write_scene("refused.toml", tiny);
+  auto r = run("run " + scene.string() + " -q --overwrite -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto size = fs::file_size(out);
+  const std::string scene_text = dunes::test::read_file(scene);
+  const std::string args = "run " + scene.string() + " -q --overwrite -o " + out.string();
+  // The output itself (also named another way), the scene, a directory.
+  for (const std::string& named :
+       {out.string(), (scratch() / "." / "refused.nc").string(), scene.string()}) {
+    r = run(args + " --set output.checkpoint_every=0.5 --set output.checkpoint_file='\"" + named +
+            "\"'");
+    EXPECT_EQ(r.status, 2) << named << ": " << r.output;
+    EXPECT_NE(r.output.find("output.checkpoint_file = \"" + named + "\": is "), std::string::npos)
+        << r.output;
+  }
+  r = run(args + " --set output.checkpoint_file='\"" + scratch().string() + "\"'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("is a directory"), std::string::npos) << r.output;
+  EXPECT_EQ(fs::file_size(out), size); // the records are all there
+  EXPECT_EQ(dunes::test::read_file(scene), scene_text);
+  // The initial file a scene starts from.
+  const fs::path next = write_scene("refused_next.toml",
+                                    "[grid]\nnx = 128\nlength = 1.0\n[initial]\nshape = \"file\"\n"
+                                    "file = \"refused.nc\"\n[time]\nduration = 1\n[output]\n"
+                                    "checkpoint_file = \"" +
+                                        out.string() + "\"\n");
+  r = run("run " + next.string() + " -q --overwrite -o " + (scratch() / "other.nc").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("is initial.file"), std::string::npos) << r.output;
+  EXPECT_EQ(fs::file_size(out), size);
+}
+
+TEST(Cli, AnOutputThatIsTheSceneOrTheInitialFileIsRefusedEvenWithOverwrite) {
+  const fs::path scene = write_scene("self.toml", tiny);
+  const std::string scene_text = dunes::test::read_file(scene);
+  auto r = run("run " + scene.string() + " -q --overwrite -o " + scene.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("-o = \"" + scene.string() + "\": is the scene"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(dunes::test::read_file(scene), scene_text);
+  const fs::path first = scratch() / "self_first.nc";
+  ASSERT_EQ(run_tiny("self_first", "--overwrite -o " + first.string()).status, 0);
+  const auto size = fs::file_size(first);
+  const fs::path next =
+      write_scene("self_next.toml", "[grid]\nnx = 128\nlength = 1.0\n[initial]\nshape = \"file\"\n"
+                                    "file = \"self_first.nc\"\n[time]\nduration = 1\n");
+  r = run("run " + next.string() + " -q --overwrite -o " + first.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("is initial.file"), std::string::npos) << r.output;
+  EXPECT_EQ(fs::file_size(first), size);
+}
+
+TEST(Cli, TheOutputsFolderIsCreatedAndFileErrorsAreWordedForPeople) {
+  const fs::path folder = scratch() / "made" / "for" / "it";
+  fs::remove_all(scratch() / "made");
+  auto r = run_tiny("made", "-o " + (folder / "out.nc").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(folder / "out.nc"));
+  // A checkpoint in a folder of its own is created with it, before the run.
+  r = run_tiny("made", "--overwrite -o " + (folder / "out.nc").string() +
+                           " --set output.checkpoint_every=1 --set output.checkpoint_file='\"" +
+                           (folder / "ckpt" / "c.ckpt").string() + "\"'");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(folder / "ckpt" / "c.ckpt"));
+  // Empty names.
+  r = run_tiny("made", "-o ''");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("-o: the file name is empty"), std::string::npos) << r.output;
+  r = run_tiny("made", "--set output.file='\"\"'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("output.file: the file name is empty"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("Malformed"), std::string::npos) << r.output;
+  // A folder where a file is.
+  r = run_tiny("made", "-o " + (folder / "out.nc" / "x.nc").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("out.nc is not a directory"), std::string::npos) << r.output;
+  // A name of 100 000 characters is refused in a message of a few hundred.
+  r = run_tiny("made", "-o " + std::string(100000, 'a'));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("the name is 100000 characters long"), std::string::npos)
+      << r.output.substr(0, 1000);
+  EXPECT_LT(r.output.size(), 1000u);
+}
+
+TEST(Cli, TheFilesOfARunOnAReadOnlyFileSystemAreRefusedBeforeTheRun) {
+  if (std::system("unshare -rm true > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no mount namespace here";
+  const fs::path folder = scratch() / "read_only";
+  fs::create_directories(folder);
+  const fs::path scene = write_scene("ro.toml", tiny);
+  // The checkpoint's folder is read-only (a bind mount of its own): found before the run, not at
+  // the first checkpoint.
+  const fs::path script = dunes::test::write_file(
+      scratch() / "ro.sh",
+      "mount --bind " + folder.string() + " " + folder.string() + " && mount -o remount,bind,ro " +
+          folder.string() + " " + folder.string() + " || exit 99\n" + DUNES_CLI + " run " +
+          scene.string() + " -q --overwrite -o " + (scratch() / "ro.nc").string() +
+          " --set output.checkpoint_every=1 --set output.checkpoint_file='\"" +
+          (folder / "c.ckpt").string() + "\"' 2>&1\necho status=$?\n");
+  FILE* pipe = popen(("unshare -rm sh " + script.string() + " 2>&1").c_str(), "r");
+  std::string text;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe))
+    text += buffer;
+  if (pclose(pipe) == 99 << 8)
+    GTEST_SKIP() << "no read-only bind mount here: " << text;
+  EXPECT_NE(text.find("status=2"), std::string::npos) << text;
+  EXPECT_NE(text.find("cannot write in the folder " + folder.string() + ": the folder " +
+                      folder.string() + " is on a read-only file system"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("run finished"), std::string::npos) << text;
+}
+
+namespace {
+
+// The names in the folder of `file` that begin with its name but are not it (temporary files).
+std::vector<std::string> files_beside(const fs::path& file) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(file.parent_path())) {
+    const std::string name = entry.path().filename().string();
+    if (name != file.filename().string() && name.rfind(file.filename().string(), 0) == 0 &&
+        name.find(".tmp") != std::string::npos)
+      names.push_back(name);
+  }
+  return names;
+}
+
+} // namespace
+
+TEST(Cli, OverwriteLeavesAFileOpenInAnotherProcessAsItIs) {
+  const fs::path out = scratch() / "held.nc";
+  ASSERT_EQ(run_tiny("held", "--overwrite -o " + out.string()).status, 0);
+  const std::string before = dunes::test::read_file(out);
+  {
+    const dunes::nc::File reader(out.string(), dunes::nc::Mode::read); // HDF5 locks it
+    const auto r = run_tiny("held", "--overwrite -o " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find(out.string() + ": is open in another process"), std::string::npos)
+        << r.output;
+    EXPECT_EQ(dunes::test::read_file(out), before);
+    EXPECT_EQ(reader.dimension_length("time"), 3u);
+  }
+  EXPECT_TRUE(files_beside(out).empty());
+  EXPECT_EQ(run_tiny("held", "--overwrite -o " + out.string()).status, 0);
+}
+
+TEST(Cli, ASecondRunWithOverwriteLeavesTheFileOfARunStillWritingIt) {
+  const fs::path scene = write_scene("twice.toml", long_run);
+  const fs::path out = scratch() / "twice.nc";
+  fs::remove(out);
+  fs::remove(out.string() + ".ckpt");
+  const fs::path log = scratch() / "twice.log";
+  const pid_t pid = start_run(scene.string() + " -q --overwrite -o " + out.string(), log);
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1); // to read while the run writes (it locks)
+  ASSERT_TRUE(wait_for_records(out, 2)) << dunes::test::read_file(log);
+  const auto second = run("run " + scene.string() + " -q --overwrite -o " + out.string());
+  EXPECT_EQ(second.status, 2) << second.output;
+  EXPECT_NE(second.output.find("is open in another process"), std::string::npos) << second.output;
+  kill(pid, SIGTERM);
+  EXPECT_EQ(exit_status(pid), 128 + SIGTERM) << dunes::test::read_file(log);
+  // The first run's file is whole: its records up to the stop, then a checkpoint's restart.
+  const auto times = dunes::test::read_all(out.string(), "time");
+  EXPECT_GE(times.size(), 3u);
+  EXPECT_TRUE(files_beside(out).empty());
+}
+
+namespace {
+
+// Runs the shell `commands` with a file system of `size` (tmpfs) at scratch()/`name`, in a mount
+// namespace of its own; their output and "status=N" of the last command. Nothing when this
+// machine does not let a test mount one.
+std::optional<std::string> on_small_disk(const std::string& name, const std::string& size,
+                                         const std::string& commands) {
+  const fs::path dir = scratch() / name;
+  fs::create_directories(dir);
+  const fs::path script = dunes::test::write_file(
+      scratch() / (name + ".sh"), "mount -t tmpfs -o size=" + size + " tmpfs " + dir.string() +
+                                      " || exit 99\n" + commands + "\necho status=$?\n");
+  FILE* pipe = popen(("unshare -rm sh " + script.string() + " 2>&1").c_str(), "r");
+  std::string text;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe))
+    text += buffer;
+  if (pclose(pipe) != 0)
+    return std::nullopt;
+  return text;
+}
+
+// The records of an output are whole: times every `every` s and finite beds.
+void expect_whole_records(const fs::path& out, std::size_t cells, double every) {
+  const dunes::nc::File f(out.string(), dunes::nc::Mode::read);
+  const auto times = dunes::test::read_all(f, f.variable("time"));
+  const auto h = dunes::test::read_all(f, f.variable("h"));
+  ASSERT_EQ(h.size(), times.size() * cells);
+  for (std::size_t r = 0; r < times.size(); ++r)
+    EXPECT_EQ(times[r], every * static_cast<double>(r)) << r;
+  for (double v : h)
+    ASSERT_TRUE(std::isfinite(v));
+}
+
+} // namespace
+
+TEST(Cli, AFullDiskEndsTheRunWithStatusThreeAndKeepsEveryRecordBeforeIt) {
+  const fs::path scene = write_scene("full.toml", long_run);
+  const fs::path disk = scratch() / "full_disk", kept = scratch() / "full_kept.nc";
+  fs::remove(kept);
+  const auto text = on_small_disk(
+      "full_disk", "400k",
+      std::string(DUNES_CLI) + " run " + scene.string() + " -q -o " + (disk / "out.nc").string() +
+          " > " + (scratch() / "full.log").string() + " 2>&1; s=$?; ls " + disk.string() + "; cp " +
+          (disk / "out.nc").string() + " " + kept.string() + "; (exit $s)");
+  if (!text)
+    GTEST_SKIP() << "no tmpfs mount here";
+  const std::string log = dunes::test::read_file(scratch() / "full.log");
+  EXPECT_NE(text->find("status=3"), std::string::npos) << *text << log;
+  EXPECT_NE(log.find("dunes: the run failed: " + (disk / "out.nc").string() +
+                     ": flushing: no space left on device"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(text->find(".tmp"), std::string::npos) << *text; // nothing left beside it
+  expect_whole_records(kept, 256, 0.5);
+  EXPECT_GE(dunes::test::read_all(kept.string(), "time").size(), 5u);
+}
+
+TEST(Cli, AFullDiskWhileACheckpointIsWrittenKeepsTheLastOneAndARestartFinishesTheRun) {
+  std::string text_of_scene = long_run;
+  text_of_scene.insert(text_of_scene.find("[diagnostics]"), "checkpoint_every = 2\n");
+  const fs::path scene = write_scene("full_ckpt.toml", text_of_scene);
+  const fs::path disk = scratch() / "full_ckpt_disk";
+  const fs::path out = scratch() / "full_ckpt.nc", whole = scratch() / "full_ckpt_whole.nc";
+  fs::remove(out);
+  fs::remove(out.string() + ".ckpt");
+  const auto text = on_small_disk(
+      "full_ckpt_disk", "600k",
+      std::string(DUNES_CLI) + " run " + scene.string() + " -q -o " + (disk / "out.nc").string() +
+          " > " + (scratch() / "full_ckpt.log").string() + " 2>&1; s=$?; ls " + disk.string() +
+          "; cp " + (disk / "out.nc").string() + " " + out.string() + "; cp " +
+          (disk / "out.nc.ckpt").string() + " " + out.string() + ".ckpt; (exit $s)");
+  if (!text)
+    GTEST_SKIP() << "no tmpfs mount here";
+  const std::string log = dunes::test::read_file(scratch() / "full_ckpt.log");
+  EXPECT_NE(text->find("status=3"), std::string::npos) << *text << log;
+  EXPECT_NE(log.find("no space left on device"), std::string::npos) << log;
+  EXPECT_EQ(text->find(".tmp"), std::string::npos) << *text;
+  // The last whole checkpoint continues the run to the end it would have had.
+  const auto uninterrupted = run("run " + scene.string() + " -q --overwrite -o " + whole.string());
+  ASSERT_EQ(uninterrupted.status, 0) << uninterrupted.output;
+  const auto restarted = run("run " + scene.string() + " -q -o " + out.string() + " --restart " +
+                             out.string() + ".ckpt");
+  ASSERT_EQ(restarted.status, 0) << restarted.output;
+  EXPECT_EQ(summary_lines(restarted.output), summary_lines(uninterrupted.output));
+  EXPECT_EQ(dunes::test::bitwise_difference(whole.string(), out.string()), "");
+}
+
+TEST(Cli, TheGuardsMessageNeedsNoSceneFileAtTheEnd) {
+  const fs::path scene = write_scene("vanishing.toml", long_run);
+  const fs::path out = scratch() / "vanishing.nc", log = scratch() / "vanishing.log";
+  fs::remove(out);
+  const pid_t pid = start_run(
+      scene.string() + " -q --overwrite --set time.max_steps=40000 -o " + out.string(), log);
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1); // to read while the run writes
+  ASSERT_TRUE(wait_for_records(out, 2)) << dunes::test::read_file(log);
+  fs::remove(scene); // deleted during the run
+  EXPECT_EQ(exit_status(pid), 4) << dunes::test::read_file(log);
+  const std::string text = dunes::test::read_file(log);
+  EXPECT_NE(text.find("stopped by the guard: the run reached time.max_steps = 40000"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("in the last record of " + out.string() + " and in the checkpoint " +
+                      out.string() + ".ckpt"),
+            std::string::npos)
+      << text;
 }

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
 
@@ -139,13 +141,59 @@ TEST(SceneErrors, WrongTypesAreRefusedWithTheAllowedValues) {
   EXPECT_MENTIONS(m, "one of \"periodic\" \"open\"");
 }
 
+// A subnormal value would pass a bound of > 0 and make a loop of 1e300 turns (output.every) or
+// a run of round-off: every interval, width, length and tolerance has a lower bound that means
+// something.
+TEST(SceneErrors, SubnormalIntervalsWidthsLengthsAndTolerancesAreRefused) {
+  for (const char* key : {"grid.length",
+                          "slices.width",
+                          "grains.diameter",
+                          "flow.spin_up_time",
+                          "shear.roughness_length",
+                          "transport.saturation_length_drag",
+                          "transport.saturation_length",
+                          "transport.deposition_length_drag",
+                          "transport.floor_ramp_diameters",
+                          "time.duration",
+                          "time.cfl",
+                          "time.max_dh_diameters",
+                          "time.max_dt",
+                          "time.relative_tolerance",
+                          "time.absolute_tolerance",
+                          "initial.height",
+                          "initial.length",
+                          "initial.channel_width",
+                          "initial.radius",
+                          "initial.wavelength",
+                          "diagnostics.central_slice_diameters",
+                          "diagnostics.edge_diameters",
+                          "diagnostics.steady_window_tc",
+                          "diagnostics.steady_tolerance",
+                          "diagnostics.every",
+                          "output.every",
+                          "output.progress_every",
+                          "output.checkpoint_every",
+                          "output.checkpoint_wall_every"}) {
+    try {
+      parse_scene("", "tiny.toml", {std::string(key) + "=4.9e-324"});
+      ADD_FAILURE() << key << " = 4.9e-324 was accepted";
+    } catch (const SceneError& e) {
+      EXPECT_MENTIONS(e.what(), "out of range");
+    }
+  }
+  for (const char* key : {"duration", "end_time", "duration_tc", "max_duration"}) {
+    const std::string phase = std::string("[[flow.phase]]\n") + key + " = 1e-320\n";
+    EXPECT_THROW(parse_scene(phase, "phase.toml"), SceneError) << key;
+  }
+}
+
 TEST(SceneErrors, OutOfRangeValuesNameTheRange) {
   auto m = error_of("[grains]\npacking = 1.5\n");
   EXPECT_MENTIONS(m, "out of range");
   EXPECT_MENTIONS(m, "(0, 1]");
   m = error_of("[grid]\nlength = -6\n");
   EXPECT_MENTIONS(m, "[grid] length = -6");
-  EXPECT_MENTIONS(m, "(0,");
+  EXPECT_MENTIONS(m, "[0.001, 1000000] m");
   m = error_of("[grid]\nlength = 0\n");
   EXPECT_MENTIONS(m, "out of range");
   m = error_of("[flow]\ndirection = 2\n");
@@ -245,7 +293,8 @@ TEST(Scene, TheSizeNotGivenFollowsFromTheMassOrVolume) {
   EXPECT_DOUBLE_EQ(h.length, 0.8);
   EXPECT_DOUBLE_EQ(h.height, 2.0 * 2.0 / (2500.0 * 0.6 * 0.09) / 0.8);
   const Scene cone = parse_scene(
-      "[slices]\nny = 8\n[initial]\nshape = \"cone\"\nvolume = 1e-6\nradius = 0.01\n", "c.toml");
+      "[slices]\nny = 8\nwidth = 0.05\n[initial]\nshape = \"cone\"\nvolume = 1e-6\nradius = 0.01\n",
+      "c.toml");
   const ConeShape c = cone_shape(cone.params.initial);
   EXPECT_DOUBLE_EQ(c.radius, 0.01);
   EXPECT_NEAR(c.height, 3e-6 / (std::numbers::pi * 1e-4), 1e-15);
@@ -265,4 +314,32 @@ TEST(Scene, AccuracyPresetsSetTheResolutionFromTheSaturationLength) {
   const std::string both = error_of("[grid]\nnx = 512\naccuracy = \"fast\"\n");
   EXPECT_MENTIONS(both, "grid.accuracy");
   EXPECT_MENTIONS(both, "give one or the other");
+}
+
+// One rule for relative paths: the working directory, except an input file named in the scene
+// file (initial.file), which is the scene folder's, so that a scene and its profile move together.
+TEST(Scene, APathTypedOnTheCommandLineIsTheWorkingDirectorysAndOneInTheSceneTheScenesFolders) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "dunes_scene_paths";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "scenes");
+  std::ofstream(dir / "scenes" / "profile.nc") << "stands in for a run's output";
+  std::ofstream(dir / "here.nc") << "stands in for a run's output";
+  std::ofstream(dir / "scenes" / "s.toml")
+      << "[initial]\nshape = \"file\"\nfile = \"profile.nc\"\n[output]\nfile = \"out.nc\"\n";
+  const fs::path before = fs::current_path();
+  fs::current_path(dir);
+  const Scene written = load_scene("scenes/s.toml");
+  EXPECT_EQ(written.params.initial.file, "scenes/profile.nc");
+  EXPECT_EQ(written.params.output.file, "out.nc"); // an output: the working directory's
+  const Scene typed = load_scene("scenes/s.toml", {"initial.file=here.nc"});
+  EXPECT_EQ(typed.params.initial.file, "here.nc");
+  std::string refusal;
+  try {
+    load_scene("scenes/s.toml", {"initial.file=profile.nc"}); // not in the working directory
+  } catch (const SceneError& e) {
+    refusal = e.what();
+  }
+  fs::current_path(before);
+  EXPECT_MENTIONS(refusal, "initial.file = \"profile.nc\": no such file");
 }

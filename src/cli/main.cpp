@@ -16,6 +16,7 @@
 #include "dunes/app/run.hpp"
 #include "dunes/app/version.hpp"
 #include "dunes/io/checkpoint.hpp"
+#include "dunes/io/files.hpp"
 #include "dunes/io/netcdf.hpp"
 #include "dunes/simulation/simulation.hpp"
 #include "sweep_command.hpp"
@@ -46,15 +47,17 @@ const char* direction_name(int d) {
 }
 
 void print_phases(const std::vector<dunes::PhaseSummary>& phases) {
-  std::printf("phase  flow     u*(m/s)  duration(s)  steady  T(s)     L_eq(m)  t_c(s)   T/t_c   "
-              "Z(m)     Z/L     Ls/L   static(never-eroded)  static(overlap)\n");
-  std::printf("(shape at the end of each phase; static fractions when the plateau began)\n");
+  std::printf("phase  flow     u*(m/s)  duration(s)  steady  T(s)     dT(s)     L_eq(m)  t_c(s)   "
+              "T/t_c   Z(m)     Z/L     Ls/L   static(never-eroded)  static(overlap)\n");
+  std::printf("(shape at the end of each phase; static fractions when the plateau began; T "
+              "interpolated between diagnostics samples dT apart)\n");
   for (const auto& p : phases) {
     const double T = p.development_time;
-    std::printf("%-6zu %-8s %-8.4g %-12.6g %-7s %-8.4g %-8.4g %-8.4g %-7.3f %-8.4g %-7.4f %-6.3f "
-                "%-21.3f %.3f\n",
+    std::printf("%-6zu %-8s %-8.4g %-12.6g %-7s %-8.4g %-9.3g %-8.4g %-8.4g %-7.3f %-8.4g %-7.4f "
+                "%-6.3f %-21.3f %.3f\n",
                 p.index + 1, direction_name(p.direction), p.u_star, p.end - p.start,
-                p.steady ? "yes" : "no", p.steady ? T : NAN, p.L_eq, p.t_c,
+                p.steady ? "yes" : "no", p.steady ? T : NAN,
+                p.steady ? p.development_resolution : NAN, p.L_eq, p.t_c,
                 p.steady ? T / p.t_c : NAN, p.last.shape.height, p.last.Z_over_L,
                 p.last.Lstoss_over_L, p.developed.never_eroded, p.developed.overlap);
   }
@@ -67,8 +70,9 @@ void print_summary(const dunes::RunSummary& s) {
   const dunes::CycleTimes c = dunes::cycle_times(s);
   const auto reversal = dunes::reversal_phase(s.phases);
   if (reversal && s.phases.front().steady && s.phases[*reversal].steady)
-    std::printf("T_dev/t_c = %.3f, T_rev/t_c = %.3f, T_rev/T_dev = %.3f\n", c.dev, c.rev,
-                c.rev_over_dev);
+    std::printf("T_dev/t_c = %.3f, T_rev/t_c = %.3f, T_rev/T_dev = %.3f (T_dev and T_rev "
+                "interpolated between samples %.3g s and %.3g s apart)\n",
+                c.dev, c.rev, c.rev_over_dev, c.dev_resolution, c.rev_resolution);
   if (!std::isnan(c.dev_horns) || !std::isnan(c.rev_horns))
     std::printf("from the horn length: T_dev/t_c = %.3f, T_rev/t_c = %.3f\n", c.dev_horns,
                 c.rev_horns);
@@ -93,7 +97,8 @@ int main(int argc, char** argv) {
 
   auto* run = app.add_subcommand("run", "run a scene and write its netCDF output");
   run->add_option("scene", scene_path, "scene file (TOML)")->required();
-  run->add_option("-o,--output", output_path, "output file (default: the scene's output.file)");
+  auto* output_option =
+      run->add_option("-o,--output", output_path, "output file (default: the scene's output.file)");
   run->add_option("--set", overrides, "override a parameter: section.key=value (repeatable)");
   run->add_flag("--overwrite", overwrite, "replace an existing output file");
   run->add_flag("-q,--quiet", quiet, "no progress lines");
@@ -104,6 +109,10 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "check a scene, print its parameters and scales");
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
   check->add_option("--set", overrides, "override a parameter: section.key=value (repeatable)");
+  bool as_toml = false;
+  check->add_flag("--toml", as_toml,
+                  "print the effective scene as a scene file that reads back to the same "
+                  "parameters");
 
   const auto compare = dunes::cli::add_compare_command(app); // src/cli/compare_command.cpp
 
@@ -123,15 +132,23 @@ int main(int argc, char** argv) {
 
   if (*sweep)
     return dunes::cli::run_sweep_command(sweep_options, argc, argv);
+  // What the guard's message names, kept from the run (the scene may be gone by then).
+  std::string run_output, run_checkpoint;
   try {
     if (*compare->app)
       return dunes::cli::run_compare_command(*compare, joined(argc, argv));
     const dunes::Scene scene = dunes::load_scene(scene_path, overrides);
+    run_output = output_path.empty() ? scene.params.output.file : output_path;
+    run_checkpoint = dunes::checkpoint_path(scene.params, run_output);
     if (*check) {
       dunes::initial_bed(scene); // reads (and checks) an initial profile file
-      std::cout << dunes::describe_scene(scene);
+      std::cout << (as_toml ? dunes::scene_toml(scene) : dunes::describe_scene(scene));
+      for (const auto& warning : dunes::scene_warnings(scene))
+        std::fprintf(stderr, "dunes: warning: %s\n", warning.c_str());
       return 0;
     }
+    if (output_option->count() > 0 && output_path.empty())
+      throw dunes::SceneError("-o: the file name is empty");
     std::signal(SIGINT, on_stop_signal);
     std::signal(SIGTERM, on_stop_signal);
     dunes::RunOptions options{output_path, overwrite, joined(argc, argv), !quiet, &stop_signal};
@@ -143,32 +160,37 @@ int main(int argc, char** argv) {
                    "dunes: interrupted by signal %d at t = %g s; %s holds every record "
                    "up to then; --restart %s continues the run\n",
                    int(stop_signal), summary.end_time, summary.output_path.c_str(),
-                   dunes::checkpoint_path(scene.params, summary.output_path).c_str());
+                   run_checkpoint.c_str());
       return 128 + int(stop_signal);
     }
     return 0;
   } catch (const dunes::SceneError& e) {
-    std::fprintf(stderr, "dunes: error: %s\n", e.what());
+    std::fprintf(stderr, "dunes: error: %s\n", dunes::escaped(e.what()).c_str());
     return exit_bad_input;
+  } catch (const dunes::nc::WriteError& e) { // a file could not take the run's data
+    std::fprintf(stderr, "dunes: the run failed: %s\n", dunes::escaped(e.what()).c_str());
+    // Without the library's exit handlers: HDF5 would flush the file that failed once more
+    // (into the full disk) and crash; what was flushed before the failure stays as it is.
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(exit_run_failed);
   } catch (const dunes::nc::Error& e) {
-    std::fprintf(stderr, "dunes: error: %s\n", e.what());
+    std::fprintf(stderr, "dunes: error: %s\n", dunes::escaped(e.what()).c_str());
     return exit_bad_input;
   } catch (const dunes::ArchiveError& e) {
-    std::fprintf(stderr, "dunes: error: %s\n", e.what());
+    std::fprintf(stderr, "dunes: error: %s\n", dunes::escaped(e.what()).c_str());
     return exit_bad_input;
   } catch (const dunes::GuardError& e) {
-    const dunes::Scene scene = dunes::load_scene(scene_path, overrides);
-    const std::string out = output_path.empty() ? scene.params.output.file : output_path;
     std::fprintf(stderr,
                  "dunes: the run was stopped by the guard: %s, in the last record of %s "
                  "and in the checkpoint %s\n",
-                 e.what(), out.c_str(), dunes::checkpoint_path(scene.params, out).c_str());
+                 e.what(), run_output.c_str(), run_checkpoint.c_str());
     return exit_guard;
   } catch (const dunes::NumericalError& e) {
-    std::fprintf(stderr, "dunes: the run failed: %s\n", e.what());
+    std::fprintf(stderr, "dunes: the run failed: %s\n", dunes::escaped(e.what()).c_str());
     return exit_run_failed;
   } catch (const std::exception& e) { // anything else is a failure of the run, never a crash
-    std::fprintf(stderr, "dunes: the run failed: %s\n", e.what());
+    std::fprintf(stderr, "dunes: the run failed: %s\n", dunes::escaped(e.what()).c_str());
     return exit_run_failed;
   }
 }

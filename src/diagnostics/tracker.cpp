@@ -89,9 +89,11 @@ const DuneSample& DuneTracker::sample(double time, std::span<const double> h, in
   return samples_.back();
 }
 
-std::optional<Plateau> DuneTracker::plateau() const {
-  std::vector<double> times;
-  std::vector<std::vector<double>> series(settings_.steady_sand ? 3 : 2);
+DuneTracker::PhaseSeries DuneTracker::phase_series() const {
+  PhaseSeries out;
+  auto& times = out.times;
+  auto& series = out.series;
+  series.resize(settings_.steady_sand ? 3 : 2);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t k = phase_first_sample_; k < samples_.size(); ++k) {
     const DuneSample& s = samples_[k];
@@ -105,11 +107,24 @@ std::optional<Plateau> DuneTracker::plateau() const {
     if (settings_.steady_sand)
       series[2].push_back(s.sand);
   }
-  if (times.empty() || !std::isfinite(samples_.back().t_c))
+  out.criterion = {settings_.steady_window_tc * samples_.back().t_c, settings_.steady_tolerance};
+  return out;
+}
+
+std::optional<Plateau> DuneTracker::plateau() const {
+  if (samples_.size() <= phase_first_sample_ || !std::isfinite(samples_.back().t_c))
     return std::nullopt;
-  const SteadyCriterion c{settings_.steady_window_tc * samples_.back().t_c,
-                          settings_.steady_tolerance};
-  return find_plateau(times, series, c, phase_start_);
+  const PhaseSeries p = phase_series();
+  return find_plateau(p.times, p.series, p.criterion, phase_start_);
+}
+
+double DuneTracker::steady_fill() const {
+  if (plateau_)
+    return 1.0;
+  if (samples_.size() <= phase_first_sample_ || !std::isfinite(samples_.back().t_c))
+    return 0.0;
+  const PhaseSeries p = phase_series();
+  return band_fill(p.times, p.series, p.criterion, phase_start_);
 }
 
 bool DuneTracker::steady_now() {
@@ -151,6 +166,7 @@ void serialize(Archive& a, PhaseSummary& p) {
   a("end", p.end);
   a("steady", p.steady);
   a("development_time", p.development_time);
+  a("development_resolution", p.development_resolution);
   a("detected_at", p.detected_at);
   a("L_eq", p.L_eq);
   a("t_c", p.t_c);
@@ -176,6 +192,8 @@ void DuneTracker::serialize(Archive& a) {
   a.optional("plateau", plateau_, [](Archive& part, Plateau& p) {
     part("detected", p.detected);
     part("start", p.start);
+    part("first_sample", p.first_sample);
+    part("resolution", p.resolution);
   });
   a("checked_samples", checked_samples_);
 }
@@ -193,9 +211,10 @@ PhaseSummary DuneTracker::end_phase(double time) {
   p.steady = found.has_value();
   if (found) {
     p.development_time = found->start - phase_start_;
+    p.development_resolution = found->resolution;
     p.detected_at = found->detected - phase_start_;
     for (std::size_t k = phase_first_sample_; k < samples_.size(); ++k)
-      if (samples_[k].time == found->start)
+      if (samples_[k].time == found->first_sample)
         p.developed = samples_[k];
   }
   p.L_eq = p.last.shape.length;

@@ -14,6 +14,7 @@
 #include <toml++/toml.h>
 
 #include "dunes/io/choice_names.hpp"
+#include "dunes/io/files.hpp"
 #include "dunes/io/param_table.hpp"
 #include "dunes/model/initial.hpp"
 #include "dunes/physics/transport.hpp"
@@ -44,7 +45,7 @@ Where where(const std::string& source, const toml::node& node) {
 std::string written(const toml::node& node) {
   std::ostringstream out;
   if (auto* s = node.as_string())
-    out << '"' << s->get() << '"';
+    out << '"' << shown(s->get()) << '"';
   else if (node.is_table())
     out << "(a table)";
   else if (node.is_array())
@@ -94,8 +95,11 @@ Value convert(const ParamSpec& spec, const toml::node& node, const Where& w) {
     return v;
   }
   case Kind::text:
-    if (auto* s = node.as_string())
+    if (auto* s = node.as_string()) {
+      if (has_control_character(s->get())) // a NUL would cut a file name short
+        reject("holds a control character");
       return std::string(s->get());
+    }
     dunes::reject(spec, node, w, "not a string");
   case Kind::choice: {
     auto* s = node.as_string();
@@ -145,6 +149,8 @@ std::string resolved(const std::string& file, const std::filesystem::path& scene
 
 struct Checker {
   const Scene& scene;
+  // What the scene's input file (initial.file) is relative to: the scene's folder when the
+  // scene file names it, the working directory (empty) when --set does.
   std::filesystem::path scene_dir;
   std::vector<std::pair<std::string, Where>> locations; // where each explicit key was set
 
@@ -291,6 +297,9 @@ struct Checker {
       check_round_shape();
     if (init.shape == InitialShape::gaussian && !(init.length > 0.0))
       contradiction("initial.length", "a Gaussian hill needs a width > 0");
+    if (init.shape == InitialShape::gaussian)
+      require_resolved("initial.length", "a Gaussian ridge", "its width L", init.length,
+                       0.5 * cell_length());
     if (init.shape == InitialShape::sinusoid)
       check_sinusoid();
     check_start_file();
@@ -312,6 +321,32 @@ struct Checker {
     require_allowed("initial.mass", "initial.length", heap.length, "the heap's length");
     if (heap.length >= scene.params.model.grid.length)
       contradiction("initial.length", "the heap is longer than the domain");
+    require_resolved(given("initial.length") ? "initial.length" : "initial.mass", "a heap",
+                     "its base", heap.length, 2.0 * cell_length());
+  }
+
+  double cell_length() const {
+    const auto& grid = scene.params.model.grid;
+    return grid.length / static_cast<double>(grid.nx);
+  }
+  double slice_width() const {
+    const auto& slices = scene.params.model.slices;
+    return slices.width / static_cast<double>(slices.ny);
+  }
+
+  // An initial shape the grid resolves: a shape narrower than a few cells would vanish between
+  // the cell centres, or start far too low (as an unresolved sinusoid would).
+  void require_resolved(const std::string& key, const std::string& shape, const std::string& size,
+                        double value, double least) const {
+    if (!(value >= least))
+      contradiction(
+          key, shape + " needs " + size + " resolved by the grid: " + format_value(value) +
+                   " m, at least " + format_value(least) +
+                   " m (the cells are grid.length/grid.nx = " + format_value(cell_length()) +
+                   " m long" +
+                   (scene.params.model.slices.ny > 1
+                        ? ", slices.width/slices.ny = " + format_value(slice_width()) + " m wide)"
+                        : ")"));
   }
 
   // A cone or a round Gaussian hill, on a sliced bed.
@@ -322,6 +357,8 @@ struct Checker {
     if (init.shape == InitialShape::gaussian_hill) {
       if (!(init.radius > 0.0 && init.height > 0.0))
         contradiction("initial.radius", "a round Gaussian hill needs a radius and a height > 0");
+      require_resolved("initial.radius", "a round Gaussian hill", "its width L", init.radius,
+                       0.5 * std::max(cell_length(), slice_width()));
       return;
     }
     if (init.volume > 0.0) {
@@ -335,6 +372,8 @@ struct Checker {
     const ConeShape cone = cone_shape(init);
     require_allowed("initial.volume", "initial.height", cone.height, "the cone's height");
     require_allowed("initial.volume", "initial.radius", cone.radius, "the cone's radius");
+    require_resolved(given("initial.radius") ? "initial.radius" : "initial.volume", "a cone",
+                     "its radius", cone.radius, std::max(cell_length(), slice_width()));
   }
 
   // At least two cells per wavelength, and on a ring a whole number of wavelengths.
@@ -390,6 +429,8 @@ struct Checker {
       fail(at(key), named + "no such file" + looked);
     if (std::filesystem::is_directory(status))
       fail(at(key), named + "is a directory, not a netCDF file" + looked);
+    if (!std::filesystem::is_regular_file(status)) // a FIFO would block the reading for ever
+      fail(at(key), named + "is not a regular file (a FIFO, a device or a socket)" + looked);
     if (!std::ifstream(path))
       fail(at(key), named + "cannot be opened for reading" + looked);
   }
@@ -599,7 +640,9 @@ Scene parse_in(const std::string& text, const std::string& source,
     return convert(spec, *parsed.get("v"), w);
   };
   for (const auto& item : overrides) {
-    const Where w{"--set " + item};
+    const Where w{"--set " + shown(item)};
+    if (has_control_character(item)) // a line break would smuggle in TOML of its own
+      fail(w, "holds a control character (a line break?); give one section.key=value per --set");
     const auto eq = item.find('=');
     if (item.starts_with("flow.phase[")) {
       set_phase_key(scene, checker, item, w, override_value);
@@ -616,6 +659,8 @@ Scene parse_in(const std::string& text, const std::string& source,
     if (spec.name() == "flow.fluid")
       fail(w, "the fluid must be set in the scene file, where it selects the defaults");
     assign(spec, override_value(spec, item.substr(eq + 1), w), w);
+    if (spec.name() == "initial.file") // typed on the command line: the working directory's
+      checker.scene_dir.clear();
   }
 
   // With a mass (volume) the size not given follows from it (initial.cpp); its default must not
@@ -631,7 +676,7 @@ Scene parse_in(const std::string& text, const std::string& source,
     init.radius = 0.0;
   apply_accuracy(scene.params.model, checker);
   checker.run();
-  scene.params.initial.file = resolved(scene.params.initial.file, scene_dir);
+  scene.params.initial.file = resolved(scene.params.initial.file, checker.scene_dir);
   for (auto& phase : scene.params.schedule)
     if (phase.u_star < 0.0)
       phase.u_star = scene.params.model.flow.u_star;
@@ -645,10 +690,21 @@ Scene parse_scene(const std::string& text, const std::string& source,
   return parse_in(text, source, overrides, {});
 }
 
+// The largest scene file read: a scene is text of a few kilobytes (/dev/zero is not).
+constexpr std::uintmax_t largest_scene = std::uintmax_t{4} << 20;
+
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   std::error_code error;
-  if (std::filesystem::is_directory(path, error))
-    throw SceneError(path + ": is a directory, not a scene file");
+  const auto status = std::filesystem::status(path, error);
+  if (std::filesystem::is_directory(status))
+    throw SceneError(shown(path) + ": is a directory, not a scene file");
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw SceneError(shown(path) +
+                     ": is not a regular file (a FIFO, a device or a socket), not a scene file");
+  if (std::filesystem::exists(status) && std::filesystem::file_size(path, error) > largest_scene)
+    throw SceneError(shown(path) + ": is " +
+                     std::to_string(std::filesystem::file_size(path, error)) +
+                     " bytes long; a scene file holds at most " + std::to_string(largest_scene));
   std::ifstream in(path);
   if (!in)
     throw SceneError(path + ": cannot read the scene file");

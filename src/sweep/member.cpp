@@ -10,6 +10,7 @@
 
 #include "dunes/app/run.hpp"
 #include "dunes/app/sweep.hpp"
+#include "dunes/io/checkpoint.hpp"
 #include "dunes/io/netcdf.hpp"
 #include "dunes/io/param_table.hpp"
 #include "dunes/io/scene.hpp"
@@ -26,6 +27,8 @@ const std::vector<Column>& result_columns() {
   static const std::vector<Column> columns{{"T_dev_over_tc", "1", &Result::T_dev_over_tc},
                                            {"T_rev_over_tc", "1", &Result::T_rev_over_tc},
                                            {"T_rev_over_T_dev", "1", &Result::T_rev_over_T_dev},
+                                           {"T_dev_resolution", "s", &Result::T_dev_resolution},
+                                           {"T_rev_resolution", "s", &Result::T_rev_resolution},
                                            {"Z_over_L", "1", &Result::Z_over_L},
                                            {"t_c_dev", "s", &Result::t_c_dev},
                                            {"L_eq_dev", "m", &Result::L_eq_dev},
@@ -52,6 +55,8 @@ Result summarise(const RunSummary& s) {
   r.T_dev_over_tc = c.dev;
   r.T_rev_over_tc = c.rev;
   r.T_rev_over_T_dev = c.rev_over_dev;
+  r.T_dev_resolution = c.dev_resolution;
+  r.T_rev_resolution = c.rev_resolution;
   const double nan = std::nan("");
   r.Z_over_L = s.phases.empty() ? nan : s.phases.front().last.Z_over_L;
   r.t_c_dev = s.phases.empty() ? nan : s.phases.front().t_c;
@@ -85,6 +90,20 @@ void mark_done(const std::string& path, const Member& member, const Result& r) {
   }
   text("sweep_status", "done"); // last: the file is complete once this is there
   check(nc_close(id), path, "closing");
+}
+
+// Whether an interrupted attempt left a checkpoint of this member's scene beside its output, to
+// continue from (a checkpoint of other parameters, or one without its output, is not).
+bool resumable(const std::string& checkpoint, const std::string& part, const Scene& scene) {
+  if (!fs::exists(checkpoint) || !fs::exists(part))
+    return false;
+  try {
+    read_checkpoint(checkpoint, scene);
+    return true;
+  } catch (const std::exception& e) {
+    std::printf("%s: not resumed (%s); the member starts afresh\n", checkpoint.c_str(), e.what());
+    return false;
+  }
 }
 
 } // namespace
@@ -122,6 +141,8 @@ Result run_member(const Spec& spec, const Member& member, std::size_t members,
     RunOptions options;
     options.output_path = part;
     options.overwrite = true; // a .part is what an interrupted attempt left
+    const std::string checkpoint = checkpoint_path(scene.params, part);
+    options.restart = resumable(checkpoint, part, scene) ? checkpoint : "";
     options.command_line = "dunes sweep " + spec.path + " --member " +
                            std::to_string(member.index) + " (" + joined(member.overrides) + ")";
     options.progress = false;
@@ -133,6 +154,7 @@ Result run_member(const Spec& spec, const Member& member, std::size_t members,
     r.wall_seconds = elapsed();
     mark_done(part, member, r);
     fs::rename(part, out);
+    fs::remove(checkpoint); // the member is complete: nothing to resume
   } catch (const std::exception& e) {
     r = Result{};
     r.status = Status::failed;

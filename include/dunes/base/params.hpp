@@ -147,7 +147,7 @@ struct DiagnosticsParams {
   double steady_window_tc = 1.0;         // steady window in t_c
   double steady_tolerance = 0.02;        // relative band of Z/L and L_stoss/L over the window
   bool steady_sand = true;               // the followed sand must stay in its band too
-  double every = 0.1;                    // s between samples
+  double every = 0.0;                    // s between samples (0: t_c / 1000 of each phase)
 };
 
 struct OutputParams {
