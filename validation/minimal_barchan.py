@@ -11,9 +11,9 @@ diameters apart) at the scene's cells (dx = L_sat/2.1, dy = 2 dx), under u* (m/s
 DURATION_TC t_c of the cone (t_c of physics.md §8.1 with L = the cone's diameter).
 
 A record holds a barchan when (classify_record):
-  - its central slice has a slip face: a lee slope of at least the separation angle (20 deg),
+  - its central slice has a slip face: a lee slope of at least the run's separation angle,
   - it is a crescent with two horns: on each side of the crest's row the footprint (thicker
-    than one grain) reaches at least HORN_OVER_LEE times as far ahead of the crest as the
+    than the run's edge height, diagnostics.edge_diameters) reaches at least HORN_OVER_LEE times as far ahead of the crest as the
     central slice's lee does (a cone's reaches no further: ratio 1),
   - it is isolated: its footprint covers less than ISOLATED_WIDTH of the bed's width.
 A member is a barchan when, from its first such record, the records for 2 t_c hold one (t_c
@@ -22,9 +22,13 @@ from the dune's length at that record; it is lost at the first of two failing re
 
 Usage: /usr/bin/python3 validation/minimal_barchan.py [--sizes 2,2.8,4] [--ustar 0.0136,0.016,...]
            [--laws flux_proportional,none] [--fidelities sliced] [-j 2] [--dunes PATH]
-           [--skip-runs] [--fine]
+           [--skip-runs] [--fine] [--ci]
   --skip-runs  only classify existing outputs and rewrite the section and figure
   --fine       also each member at dx/2, dy/2 (its outputs beside, suffix _fine)
+  --ci         the CI check instead: the aeolian barchan (configs/barchan/aeolian_gaussian_hill
+               .toml) on a coarse grid must form a barchan with two horns that lasts 2 t_c of
+               its development phase, and the hill it starts from must not count as one; exit
+               status 1 if not (about 40 s; ctest validation_barchan_ci)
 """
 import argparse
 import concurrent.futures as futures
@@ -56,8 +60,6 @@ SATURATION_LENGTH = 4.4 * DENSITY_RATIO * DIAMETER  # m, 4.4 L_drag (physics.md 
 THRESHOLD_SHIELDS = 0.047  # transport.threshold_shields, water default (physics.md §4.2)
 U_THRESHOLD_TC = 0.007  # m/s, the study's u_th in t_c (physics.md §8.1)
 DX, DY = 0.4 / 384, 0.8 / 384  # m, minimal_cone.toml's cells
-SEPARATION_ANGLE_DEG = 20.0  # shear.separation_angle_deg, water default
-EDGE_HEIGHT = DIAMETER  # m, the scene's diagnostics.edge_diameters = 1
 DURATION_TC = 4.0  # run length in t_c of the cone (a barchan is longer than its cone)
 RECORDS = 60  # output records per run
 HORN_OVER_LEE = 1.5
@@ -119,7 +121,17 @@ def horn_reaches(thickness, dx, edge):
     return float(reach[:top[0]].max(initial=0.0)), float(reach[top[0] + 1:].max(initial=0.0))
 
 
-def classify_record(ds, k, dx, bed_width):
+def run_parameters(ds):
+    """What the classification needs of the run's own parameters (its output's attributes)."""
+    p = lambda key: float(ds.getncattr(f"param:{key}"))
+    d = p("grains.diameter")
+    return {"diameter": d, "density_ratio": p("grains.density") / p("flow.density"),
+            "u_threshold_tc": p("flow.u_threshold_tc"),
+            "separation_angle_deg": p("shear.separation_angle_deg"),
+            "edge_height": p("diagnostics.edge_diameters") * d}
+
+
+def classify_record(ds, k, dx, bed_width, params):
     """(barchan?, its numbers) for record k of an output."""
     thickness = ds["h"][k, :, :] - ds["h_floor"][:, :]
     row = thickness[int(np.argmax(thickness.max(axis=1)))]
@@ -127,35 +139,37 @@ def classify_record(ds, k, dx, bed_width):
     lee = row[top:]
     lee_slope = float(np.degrees(np.arctan(np.max(-np.diff(lee)) / dx))) if lee.size > 1 else 0.0
     length, stoss = float(ds["dune_length"][k]), float(ds["stoss_length"][k])
-    left, right = horn_reaches(thickness, dx, EDGE_HEIGHT)
+    left, right = horn_reaches(thickness, dx, params["edge_height"])
     lee_length = length - stoss
     numbers = {"lee_slope_deg": lee_slope, "horn_over_lee": min(left, right) / lee_length
                if lee_length > 0 else math.nan,
                "width_fraction": float(ds["dune_width"][k]) / bed_width,
                "length": length, "height": float(ds["crest_height"][k])}
-    barchan = (length > 0 and lee_slope >= SEPARATION_ANGLE_DEG
+    barchan = (length > 0 and lee_slope >= params["separation_angle_deg"]
                and numbers["horn_over_lee"] >= HORN_OVER_LEE
                and numbers["width_fraction"] < ISOLATED_WIDTH)
     return barchan, numbers
 
 
-def classify(path, u_star):
-    """The member's verdict and the numbers behind it."""
+def classify(path, u_star, phase=1):
+    """The member's verdict over its flow phase `phase`, and the numbers behind it."""
     with netCDF4.Dataset(path) as ds:
         ds.set_auto_mask(False)
+        params = run_parameters(ds)
         x, y = ds["x"][:], ds["y"][:]
         dx, bed_width = float(x[1] - x[0]), float(len(y) * (y[1] - y[0]))
-        t = ds["time"][:]
-        records = [classify_record(ds, k, dx, bed_width) for k in range(len(t))]
-        volume = ds["sand_volume"][:]
+        inside = np.flatnonzero(np.asarray(ds["phase"][:]) == phase)
+        t = ds["time"][inside]
+        records = [classify_record(ds, k, dx, bed_width, params) for k in inside]
+        volume = ds["sand_volume"][inside]
     flags = [b for b, _ in records]
     result = {"verdict": "spread", "lost_by": "", "formed_s": math.nan, "tc_s": math.nan, "kept_tc": 0.0,
               "sand_left": float(volume[-1] / volume[0]), "end_s": float(t[-1])}
     if not any(flags):
         return result
     first = flags.index(True)
-    tc = flume.time_scale_tc(records[first][1]["length"], DENSITY_RATIO, DIAMETER, u_star,
-                             U_THRESHOLD_TC)
+    tc = flume.time_scale_tc(records[first][1]["length"], params["density_ratio"],
+                             params["diameter"], u_star, params["u_threshold_tc"])
     # lost at the first of two failing records in a row: a single record can miss the slip
     # face by a fraction of a degree (a lee of a few cells)
     kept_until = next((t[k] for k in range(first, len(t) - 1)
@@ -168,7 +182,7 @@ def classify(path, u_star):
         lost = records[int(np.searchsorted(t, kept_until))][1]
         result["lost_by"] = "+".join(
             name for name, failed in (
-                ("slip face", not lost["lee_slope_deg"] >= SEPARATION_ANGLE_DEG),
+                ("slip face", not lost["lee_slope_deg"] >= params["separation_angle_deg"]),
                 ("horns", not lost["horn_over_lee"] >= HORN_OVER_LEE),
                 ("merged", not lost["width_fraction"] < ISOLATED_WIDTH),
                 ("gone", not lost["length"] > 0)) if failed)
@@ -257,6 +271,42 @@ def section(rows, command):
         f.write("\n".join(lines) + "\n")
 
 
+CI_SCENE = os.path.join(flume.ROOT, "configs", "barchan", "aeolian_gaussian_hill.toml")
+# 256 x 64 cells (dx = L_sat/1.5: the horns are 60 cells long); the reversal phase cut short;
+# a steady window of 2 t_c keeps the development phase going 2 t_c past its plateau.
+CI_SETTINGS = ["grid.nx=256", "slices.ny=64", "flow.phase[2].max_duration=1",
+               "diagnostics.steady_window_tc=2", "output.every=4.32e5"]
+
+
+def ci_check(dunes, out_dir):
+    os.makedirs(out_dir, exist_ok=True)
+    out = os.path.join(out_dir, "barchan_ci.nc")
+    cmd = [dunes, "run", CI_SCENE, "-q", "--overwrite", "-o", out]
+    for s in CI_SETTINGS:
+        cmd += ["--set", s]
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode != 0:
+        print(f"the CI barchan run failed: {done.stderr.strip()}")
+        return 1
+    with netCDF4.Dataset(out) as ds:
+        u_star = float(ds.getncattr("param:flow.u_star"))
+        ds.set_auto_mask(False)
+        params = run_parameters(ds)
+        x, y = ds["x"][:], ds["y"][:]
+        hill, numbers = classify_record(ds, 0, float(x[1] - x[0]),
+                                        float(len(y) * (y[1] - y[0])), params)
+    result = classify(out, u_star)
+    checks = [("the initial hill is not a barchan", not hill,
+               f"horns / lee {numbers['horn_over_lee']:.2f}"),
+              ("a barchan with two horns and a slip face forms and lasts 2 t_c",
+               result["verdict"] == "barchan",
+               f"{result['verdict']}, kept {result['kept_tc']:.2f} t_c"
+               f"{', lost by ' + result['lost_by'] if result['lost_by'] else ''}")]
+    for name, passed, value in checks:
+        print(f"{'ok  ' if passed else 'FAIL'} {name}: {value}")
+    return 0 if all(p for _, p, _ in checks) else 1
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default=",".join(f"{s:g}" for s in SIZES))
@@ -267,7 +317,11 @@ def main():
     ap.add_argument("--dunes", default=flume.DEFAULT_DUNES)
     ap.add_argument("--skip-runs", action="store_true")
     ap.add_argument("--fine", action="store_true")
+    ap.add_argument("--ci", action="store_true")
+    ap.add_argument("--out", default=os.path.join(OUT_DIR, "ci"), help="--ci: output folder")
     a = ap.parse_args()
+    if a.ci:
+        return ci_check(a.dunes, a.out)
     members = [(fid, law, float(s), float(u)) for fid in a.fidelities.split(",")
                for law in a.laws.split(",") for s in a.sizes.split(",")
                for u in a.ustar.split(",")]

@@ -75,14 +75,15 @@ def old_horns_gone(ds, k_phase, records):
     dx = float(x[1] - x[0])
     start = flume.attribute(ds, f"phase{k_phase}_start")
     old = -int(flume.attribute(ds, f"phase{k_phase}_direction"))
+    edge = minimal_barchan.run_parameters(ds)["edge_height"]
     for k in records:
         thickness = ds["h"][k, :, :] - ds["h_floor"][:, :]
         if old < 0:
             thickness = thickness[:, ::-1]
-        left, right = minimal_barchan.horn_reaches(thickness, dx, minimal_barchan.EDGE_HEIGHT)
+        left, right = minimal_barchan.horn_reaches(thickness, dx, edge)
         row = thickness[int(np.argmax(thickness.max(axis=1)))]
         top = int(np.argmax(row))
-        beyond = np.nonzero(row[top:] <= minimal_barchan.EDGE_HEIGHT)[0]
+        beyond = np.nonzero(row[top:] <= edge)[0]
         lee = (beyond[0] if beyond.size else row.size - top) * dx
         if max(left, right) <= lee:
             return float(ds["time"][k]) - start
