@@ -251,7 +251,7 @@ def fmt(v):
 
 
 def section(rows, command):
-    lines = ["## The minimal barchan of the model\n",
+    lines = ["## 10. The minimal barchan of the model\n",
              "Which cones of scene 2's sand become a barchan with two horns that lasts 2 t_c "
              "(validation/minimal_barchan.py: a slip face on the central slice, horns reaching "
              f"{HORN_OVER_LEE} times as far ahead of the crest as the central lee, a footprint "
@@ -307,7 +307,7 @@ def ci_check(dunes, out_dir):
     return 0 if all(p for _, p, _ in checks) else 1
 
 
-def main():
+def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default=",".join(f"{s:g}" for s in SIZES))
     ap.add_argument("--ustar", default=",".join(f"{u:g}" for u in U_STARS))
@@ -319,7 +319,7 @@ def main():
     ap.add_argument("--fine", action="store_true")
     ap.add_argument("--ci", action="store_true")
     ap.add_argument("--out", default=os.path.join(OUT_DIR, "ci"), help="--ci: output folder")
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
     if a.ci:
         return ci_check(a.dunes, a.out)
     members = [(fid, law, float(s), float(u)) for fid in a.fidelities.split(",")

@@ -529,15 +529,30 @@ def section_barchan():
     return "\n".join(text)
 
 
-def section_mechanisms():
-    """Section 9, the study of reversal mechanisms, as validation/mechanisms.py last wrote it
-    (run_all --mechanisms); pending when it has not run."""
-    path = os.path.join(VALIDATION, "mechanisms.md")
+def included_section(name, heading, flag, script):
+    """A section that its own study script writes (validation/NAME.md, run_all FLAG runs it);
+    pending when it has not run."""
+    path = os.path.join(VALIDATION, f"{name}.md")
     if not os.path.exists(path):
-        return ("## 9. Reversal mechanisms\n\nPending: `validation/run_all --mechanisms` "
-                "runs the study (validation/mechanisms.py).\n")
+        return (f"## {heading}\n\nPending: `validation/run_all {flag}` runs the study "
+                f"(validation/{script}).\n")
     with open(path) as f:
         return f.read()
+
+
+def section_mechanisms():
+    return included_section("mechanisms", "9. Reversal mechanisms", "--mechanisms",
+                            "mechanisms.py")
+
+
+def section_subaqueous():
+    """Sections 10 and 11: the model's minimal barchan and the subaqueous barchan's reversal
+    against its 2D counterpart (run_all --subaqueous)."""
+    return "\n".join([
+        included_section("minimal_barchan", "10. The minimal barchan of the model",
+                         "--subaqueous", "minimal_barchan.py"),
+        included_section("subaqueous_barchan", "11. The subaqueous barchan and its 2D counterpart",
+                         "--subaqueous", "subaqueous_barchan.py")])
 
 
 def main(resolutions):
@@ -577,7 +592,7 @@ def main(resolutions):
         COLLAPSE_SECTION,
         section_developed(ref, study), section_static_and_mass(ref),
         section_convergence(all_rows), section_ci(all_rows), section_barchan(),
-        section_mechanisms()]
+        section_mechanisms(), section_subaqueous()]
     with open(os.path.join(VALIDATION, "REPORT.md"), "w") as f:
         f.write("\n".join(parts))
     print(f"report: wrote {os.path.join(VALIDATION, 'REPORT.md')}")

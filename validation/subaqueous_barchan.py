@@ -95,7 +95,7 @@ def phase_numbers(path):
     out = []
     with netCDF4.Dataset(path) as ds:
         ds.set_auto_mask(False)
-        sliced = "horn_length" in ds.variables
+        sliced = "y" in ds.dimensions
         phases = flume.moving_phases(ds)
         for n, k in enumerate(phases):
             a = lambda name: flume.attribute(ds, f"phase{k}_{name}")
@@ -147,7 +147,7 @@ def fmt(v):
 
 
 def section(results, command):
-    lines = ["## The subaqueous barchan and its 2D counterpart\n",
+    lines = ["## 11. The subaqueous barchan and its 2D counterpart\n",
              f"Scenes: `{os.path.relpath(SCENE_3D, flume.ROOT)}` (sliced and full 3D) and "
              f"`{os.path.relpath(SCENE_2D, flume.ROOT)}` (2D); `dunes compare "
              f"{os.path.relpath(SCENE_2D, flume.ROOT)} {os.path.relpath(SCENE_3D, flume.ROOT)}` "
@@ -179,12 +179,12 @@ def section(results, command):
         f.write("\n".join(lines) + "\n")
 
 
-def main():
+def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fidelities", default="2d,sliced,full")
     ap.add_argument("--dunes", default=flume.DEFAULT_DUNES)
     ap.add_argument("--skip-runs", action="store_true")
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
     names = a.fidelities.split(",")
     os.makedirs(OUT_DIR, exist_ok=True)
     if not a.skip_runs:
