@@ -250,6 +250,25 @@ def fmt(v):
                                                               else str(v))
 
 
+def minimal_sizes(rows):
+    """Per fidelity, law and u*: the largest cone that made no lasting barchan and the smallest
+    that did (cone diameters in L_sat), from the members run."""
+    lines = ["| fidelity | coupling | u*/u_t | largest cone without (F, cone/L_sat) | "
+             "smallest cone with a lasting barchan (F, cone/L_sat) |", "|---|---|---|---|---|"]
+    groups = sorted({(r["fidelity"], r["law"], r["u_star"]) for r in rows})
+    for fidelity, law, u_star in groups:
+        members = sorted((r for r in rows if (r["fidelity"], r["law"], r["u_star"]) ==
+                          (fidelity, law, u_star)), key=lambda r: r["size"])
+        lasting = [r for r in members if r["verdict"] == "barchan"]
+        decided = [r for r in members if r["verdict"] in ("transient", "spread")]
+        smallest = lasting[0] if lasting else None
+        below = [r for r in decided if smallest is None or r["size"] < smallest["size"]]
+        cell = lambda r: f"{r['size']:g}, {r['cone_diameter_Lsat']:.0f}" if r else "–"
+        lines.append(f"| {fidelity} | {law} | {members[0]['u_star_over_u_t']:.2f} | "
+                     f"{cell(below[-1] if below else None)} | {cell(smallest)} |")
+    return lines
+
+
 def section(rows, command):
     lines = ["## 10. The minimal barchan of the model\n",
              "Which cones of scene 2's sand become a barchan with two horns that lasts 2 t_c "
@@ -259,10 +278,12 @@ def section(rows, command):
              f"barchan first forms). Cones of scene 2's shape scaled by F (diameter 22 F mm = "
              f"{2 * CONE_RADIUS / SATURATION_LENGTH:.1f} F L_sat), u_t = {u_threshold():.4f} m/s "
              f"(θ_t = {THRESHOLD_SHIELDS}), every run {DURATION_TC:g} t_c of its cone.\n",
-             f"Reproduce: `{command}`\n", "![minimal barchan](figures/minimal_barchan.png)\n",
-             "| fidelity | coupling | F | cone / L_sat | u* (m/s) | u*/u_t | verdict | lost by | "
-             "formed (s) | t_c (s) | kept (t_c) | sand left | wall (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             f"Reproduce: `{command}`\n", "![minimal barchan](figures/minimal_barchan.png)\n"]
+    lines += minimal_sizes(rows)
+    lines += ["", "Every member:", "",
+              "| fidelity | coupling | F | cone / L_sat | u* (m/s) | u*/u_t | verdict | lost by | "
+              "formed (s) | t_c (s) | kept (t_c) | sand left | wall (s) |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append("| " + " | ".join(fmt(r[k]) for k in (
             "fidelity", "law", "size", "cone_diameter_Lsat", "u_star", "u_star_over_u_t",
