@@ -119,23 +119,28 @@ def phase_numbers(path):
     return out
 
 
+COLOURS = {"2d": "C0", "sliced": "C1", "full": "C2"}
+
+
 def figure(results):
+    """The horn length, Z/L and L_stoss/L against t/t_c: a colour per fidelity, solid in
+    development, dashed in reversal."""
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
     for name, phases in results.items():
         for n, p in enumerate(phases):
             s = p["series"]
-            label = f"{name}, {'development' if n == 0 else 'reversal'}"
-            ls = "-" if n == 0 else "--"
+            style = dict(color=COLOURS.get(name, "k"), ls="-" if n == 0 else "--",
+                         label=f"{name}, {'development' if n == 0 else 'reversal'}")
             if s["horn"] is not None:
-                axes[0].plot(s["t"], s["horn"], ls, label=label)
-            axes[1].plot(s["t"], s["Z_over_L"], ls, label=label)
-            axes[2].plot(s["t"], s["Lstoss_over_L"], ls, label=label)
-    for ax, title in zip(axes, ("horn length / L_drag", "Z/L (2D dune, central slice)",
+                axes[0].plot(s["t"], s["horn"], **style)
+            axes[1].plot(s["t"], s["Z_over_L"], **style)
+            axes[2].plot(s["t"], s["Lstoss_over_L"], **style)
+    for ax, title in zip(axes, ("horn length / L_drag (3D)", "Z/L (2D dune, central slice)",
                                 "L_stoss/L")):
         ax.set_xlabel("t/t_c since the phase began")
         ax.set_title(title, fontsize=10)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7)
+    axes[1].legend(fontsize=7)
     fig.tight_layout()
     os.makedirs(FIGURES, exist_ok=True)
     fig.savefig(os.path.join(FIGURES, "subaqueous_series.png"), dpi=120)
