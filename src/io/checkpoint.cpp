@@ -86,7 +86,8 @@ bool same_bits(const Archive::Table& a, const Archive::Table& b) {
     return false;
   for (auto i = a.begin(), j = b.begin(); i != a.end(); ++i, ++j)
     if (i->first != j->first || i->second.size() != j->second.size() ||
-        std::memcmp(i->second.data(), j->second.data(), i->second.size() * sizeof(double)) != 0)
+        (!i->second.empty() && // memcmp may not be given the null data of an empty vector
+         std::memcmp(i->second.data(), j->second.data(), i->second.size() * sizeof(double)) != 0))
       return false;
   return true;
 }
