@@ -233,8 +233,10 @@ def figure(rows):
             pts = [(r["u_star_over_u_t"], r["cone_diameter_Lsat"]) for r in rows
                    if (r["fidelity"], r["law"]) == (fidelity, law) and r["verdict"] == verdict]
             if pts:
-                ax.scatter(*zip(*pts), marker=marker, facecolors=face, edgecolors="black",
-                           s=60, label=label, linewidths=1.2)
+                colours = ({"color": "black"} if marker == "x" else
+                           {"facecolors": face, "edgecolors": "black"})
+                ax.scatter(*zip(*pts), marker=marker, s=60, label=label, linewidths=1.2,
+                           **colours)
         ax.set_title(f"{fidelity}, coupling {law}", fontsize=10)
         ax.set_xlabel("u*/u_t")
         ax.grid(alpha=0.3)
