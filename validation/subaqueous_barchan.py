@@ -172,6 +172,11 @@ def section(results, command):
             name, d["T"] / d["t_c"], r["T"] / r["t_c"], r["T"] / d["T"],
             d["T_horns"] / d["t_c"], r["T_horns"] / r["t_c"], r["T_horns"] / d["T_horns"],
             r["horns_gone"] / r["t_c"], wall_of(name))) + " |")
+    unfinished = [name for name, phases in results.items() if len(phases) < 2]
+    if unfinished:
+        lines += ["", "Not in the table: " + ", ".join(unfinished) + " (its output held only "
+                  "the development phase when this section was written; the phase table below "
+                  "has what it had)."]
     lines += ["", "| fidelity | phase | t_c (s) | Z/L | L_stoss/L | never eroded | "
               "sand lost per t_c |", "|---|---|---|---|---|---|---|"]
     for name, phases in results.items():
