@@ -83,6 +83,19 @@ def scene(case):
         return tomllib.load(f)
 
 
+def run_scene(dunes, scene, out, settings=(), what=None):
+    """Runs `dunes run SCENE` into `out` with the `--set` overrides `settings`; returns the wall
+    time (s). A failed run raises RuntimeError naming `what` (default: the output)."""
+    cmd = [dunes, "run", scene, "-q", "--overwrite", "-o", out]
+    for setting in settings:
+        cmd += ["--set", setting]
+    start = time.monotonic()
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"{what or out}: {done.stderr.strip()}")
+    return time.monotonic() - start
+
+
 def run_case(case, nx, out_dir, dunes=DEFAULT_DUNES, settings=(), name=None, every=None):
     """Runs configs/flume/case_X.toml at nx cells into out_dir/case_X.nc (or out_dir/NAME.nc)
     with further `--set` overrides `settings`; returns the path and the wall time (s). The output
@@ -90,19 +103,12 @@ def run_case(case, nx, out_dir, dunes=DEFAULT_DUNES, settings=(), name=None, eve
     starts from out_dir/case_{a,b,c}.nc, which must exist."""
     out = os.path.join(out_dir, f"{name or 'case_' + case}.nc")
     u_star = study_cases()[case]["ustar_m_s"]
-    cmd = [dunes, "run", scene_path(case), "-q", "--overwrite", "-o", out,
-           "--set", f"grid.nx={nx}",
-           "--set", f"output.every={every or output_every(u_star):.6g}"]
-    for setting in settings:
-        cmd += ["--set", setting]
+    overrides = [f"grid.nx={nx}", f"output.every={every or output_every(u_star):.6g}",
+                 *settings]
     if case in REVERSAL_OF:
         source = os.path.abspath(os.path.join(out_dir, f"case_{REVERSAL_OF[case]}.nc"))
-        cmd += ["--set", f'initial.file="{source}"']
-    start = time.monotonic()
-    done = subprocess.run(cmd, capture_output=True, text=True)
-    if done.returncode != 0:
-        raise RuntimeError(f"case {case} at nx={nx}: {done.stderr.strip()}")
-    return out, time.monotonic() - start
+        overrides.append(f'initial.file="{source}"')
+    return out, run_scene(dunes, scene_path(case), out, overrides, f"case {case} at nx={nx}")
 
 
 def run_campaign(cases, nx, out_dir, jobs=1, dunes=DEFAULT_DUNES, settings=None):

@@ -35,9 +35,7 @@ import concurrent.futures as futures
 import csv
 import math
 import os
-import subprocess
 import sys
-import time
 
 import matplotlib
 
@@ -101,14 +99,8 @@ def settings(fidelity, law, size, u_star, fine=False):
 
 def run_member(dunes, member, fine=False):
     out = os.path.join(OUT_DIR, member_name(*member, fine=fine) + ".nc")
-    cmd = [dunes, "run", BASE_SCENE, "-q", "--overwrite", "-o", out]
-    for s in settings(*member, fine=fine):
-        cmd += ["--set", s]
-    start = time.monotonic()
-    done = subprocess.run(cmd, capture_output=True, text=True)
-    if done.returncode != 0:
-        raise RuntimeError(f"{member_name(*member, fine=fine)}: {done.stderr.strip()}")
-    return out, time.monotonic() - start
+    return out, flume.run_scene(dunes, BASE_SCENE, out, settings(*member, fine=fine),
+                                member_name(*member, fine=fine))
 
 
 def horn_reaches(thickness, dx, edge):
@@ -304,12 +296,10 @@ CI_SETTINGS = ["grid.nx=256", "slices.ny=64", "flow.phase[2].max_duration=1",
 def ci_check(dunes, out_dir):
     os.makedirs(out_dir, exist_ok=True)
     out = os.path.join(out_dir, "barchan_ci.nc")
-    cmd = [dunes, "run", CI_SCENE, "-q", "--overwrite", "-o", out]
-    for s in CI_SETTINGS:
-        cmd += ["--set", s]
-    done = subprocess.run(cmd, capture_output=True, text=True)
-    if done.returncode != 0:
-        print(f"the CI barchan run failed: {done.stderr.strip()}")
+    try:
+        flume.run_scene(dunes, CI_SCENE, out, CI_SETTINGS, "the CI barchan run")
+    except RuntimeError as err:
+        print(err)
         return 1
     with netCDF4.Dataset(out) as ds:
         u_star = float(ds.getncattr("param:flow.u_star"))

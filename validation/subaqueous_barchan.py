@@ -19,9 +19,7 @@ Usage: /usr/bin/python3 validation/subaqueous_barchan.py [--fidelities 2d,sliced
 import argparse
 import math
 import os
-import subprocess
 import sys
-import time
 
 import matplotlib
 
@@ -40,20 +38,12 @@ SECTION = os.path.join(flume.ROOT, "validation", "subaqueous_barchan.md")
 FIGURES = os.path.join(flume.ROOT, "validation", "figures")
 RUNS = {"2d": (SCENE_2D, []), "sliced": (SCENE_3D, []),
         "full": (SCENE_3D, ["slices.shear=full"])}
-DRAG_LENGTH = minimal_barchan.DENSITY_RATIO * minimal_barchan.DIAMETER  # m
 
 
 def run(dunes, name):
     scene, overrides = RUNS[name]
     out = os.path.join(OUT_DIR, f"{name}.nc")
-    cmd = [dunes, "run", scene, "-q", "--overwrite", "-o", out]
-    for s in overrides:
-        cmd += ["--set", s]
-    start = time.monotonic()
-    done = subprocess.run(cmd, capture_output=True, text=True)
-    if done.returncode != 0:
-        raise RuntimeError(f"{name}: {done.stderr.strip()}")
-    wall = time.monotonic() - start
+    wall = flume.run_scene(dunes, scene, out, overrides, name)
     with open(out + ".wall", "w") as f:
         f.write(f"{wall:.1f}\n")
     return wall
