@@ -107,7 +107,12 @@ TEST(Output, ARestartContinuesTheFileAfterTheRecordsItKeeps) {
     s.fields = {{"h", h}, {"h_flow", h}, {"tau", h}, {"q", q}, {"slope_angle", h}};
     out.write(s);
   }
-  EXPECT_FALSE(std::filesystem::exists(path + ".restart.tmp"));
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(path).parent_path())) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_FALSE(name.rfind("dunes_output_continued.nc.", 0) == 0 && name.ends_with(".tmp"))
+        << name << " is left beside the output";
+  }
   const nc::File f(path, nc::Mode::read);
   ASSERT_EQ(f.dimension_length("time"), 4u); // the kept three, then the new one
   std::array<double, 4> t{};
