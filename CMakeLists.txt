@@ -54,8 +54,10 @@ add_library(dunes_model
   src/params.cpp
   src/grid.cpp
   src/vectorised.cpp
+  src/parallel.cpp
   src/frame.cpp
   src/io/archive.cpp
+  src/physics/transforms.cpp
   src/physics/shear.cpp
   src/physics/shear2d.cpp
   src/physics/weng.cpp
@@ -97,7 +99,10 @@ target_include_directories(dunes_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(dunes_model PUBLIC cxx_std_20) # the public headers use C++20
+# Threads within a run: the pool of src/parallel.cpp, on std::thread.
+find_package(Threads REQUIRED)
 target_link_libraries(dunes_model
+  PUBLIC Threads::Threads
   PRIVATE PkgConfig::FFTW3 SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared)
 
 add_library(dunes_app

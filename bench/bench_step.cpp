@@ -15,6 +15,7 @@
 
 #include "allocation_counter.hpp"
 #include "cone_bed.hpp"
+#include "dunes/base/parallel.hpp"
 #include "dunes/base/vectorised.hpp"
 #include "dunes/integrators/explicit.hpp"
 #include "dunes/model/initial.hpp"
@@ -119,6 +120,14 @@ void BM_SlicedStep(benchmark::State& st) {
   sliced_step(st);
 }
 
+// The same step on range(3) worker threads (base/parallel.hpp): the speed-up of threads within a
+// run is the ratio of the 1-thread and the 2-thread times (the results are the same bits).
+void BM_SlicedStepOnThreads(benchmark::State& st) {
+  set_worker_threads(static_cast<int>(st.range(3)));
+  sliced_step(st);
+  set_worker_threads(1);
+}
+
 // The same with the loops of vectorised.hpp in their baseline builds only: what the AVX2 builds
 // save (the same where the processor has no AVX2). With --benchmark_enable_random_interleaving
 // the two alternate, which keeps the comparison fair on a machine whose speed drifts.
@@ -196,6 +205,17 @@ void bed_sizes(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMillisecond);
 }
 BENCHMARK(BM_SlicedStep)->Apply(bed_sizes);
+// {nx, ny, full, threads}: the sizes of the threads' target, on one and two threads.
+void threaded_sizes(benchmark::internal::Benchmark* b) {
+  for (std::int64_t threads : {1, 2})
+    for (const auto& args : std::vector<std::vector<std::int64_t>>{{1024, 256, 0}, {512, 512, 1}}) {
+      auto with = args;
+      with.push_back(threads);
+      b->Args(with);
+    }
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+BENCHMARK(BM_SlicedStepOnThreads)->Apply(threaded_sizes);
 BENCHMARK(BM_SlicedStepBaselineBuilds)->Apply(bed_sizes);
 BENCHMARK(BM_FftPairs)->Apply(bed_sizes);
 BENCHMARK(BM_FftPairsEstimated)->Apply(bed_sizes);

@@ -27,7 +27,7 @@ import tempfile
 # writes its state through (include/dunes/base/archive.hpp), is in the base floor and the rest of
 # src/io/ in the application's.
 FLOORS = [
-    ("base", ["base/", "grid", "vectorised", "frame", "params", "io/archive"]),
+    ("base", ["base/", "grid", "vectorised", "parallel", "frame", "params", "io/archive"]),
     ("physics", ["physics/"]),
     ("closures", ["closures/"]),
     ("model", ["model/", "model", "model_along_flow", "initial"]),

@@ -93,16 +93,22 @@ SlicedModel::SlicedModel(const ModelParams& params, std::vector<double> floor)
     brink_marks_.assign(grid_.nx, 0);
     brink_surface_.assign(grid_.nx, 0.0);
   }
-  const std::size_t block = std::min(ny_, rows_per_block) * grid_.nx;
-  q_sat_.assign(block, 0.0);
-  cover_.assign(block, 0.0);
-  relax_work_.assign(relax_flux_work_size(grid_.nx), 0.0);
+  fit_scratch();
+  bubbles_of_slice_.assign(ny_, 0);
   closure_ = stress_closure(params, scales_, grid_, ny_, dy_, saturation_);
   if (transverse()) {
     streamwise_flux_.assign(n, 0.0);
     transverse_shares_.assign(n, 0.0);
   }
   set_flow({params.flow.u_star, params.flow.direction});
+}
+
+void SlicedModel::fit_scratch() {
+  const std::size_t block = std::min(ny_, rows_per_block) * grid_.nx;
+  scratch_.fit([&] {
+    return BlockScratch{std::vector<double>(block, 0.0), std::vector<double>(block, 0.0),
+                        std::vector<double>(relax_flux_work_size(grid_.nx), 0.0)};
+  });
 }
 
 std::size_t SlicedModel::flux_size() const {
@@ -159,19 +165,19 @@ LinearBed SlicedModel::linear_bed() const {
 }
 
 void SlicedModel::mirror_slices(std::span<double> c) const {
-  for (std::size_t j = 0; j < ny_; ++j)
-    mirror_cells(c.subspan(j * grid_.nx, grid_.nx));
+  parallel_for(ny_, [&](std::size_t j) { mirror_cells(c.subspan(j * grid_.nx, grid_.nx)); });
 }
 
 void SlicedModel::mirror_slices_into(std::span<const double> from, std::span<double> to) const {
   const std::size_t nx = grid_.nx;
-  for (std::size_t j = 0; j < ny_; ++j)
+  parallel_for(ny_, [&](std::size_t j) {
     std::reverse_copy(from.begin() + j * nx, from.begin() + (j + 1) * nx, to.begin() + j * nx);
+  });
 }
 
 void SlicedModel::mirror_slice_faces(std::span<double> f) const {
-  for (std::size_t j = 0; j < ny_; ++j)
-    mirror_face_fluxes(f.subspan(j * (grid_.nx + 1), grid_.nx + 1));
+  parallel_for(
+      ny_, [&](std::size_t j) { mirror_face_fluxes(f.subspan(j * (grid_.nx + 1), grid_.nx + 1)); });
 }
 
 void SlicedModel::face_fluxes(std::span<const double> h, double dt, std::span<double> q) {
@@ -204,10 +210,11 @@ void SlicedModel::face_fluxes(std::span<const double> h, double dt, std::span<do
   // law scales with the streamwise flux at each cell.
   const std::size_t nx = grid_.nx;
   const auto flux_cell = std::span(streamwise_flux_);
-  for (std::size_t j = 0; j < ny_; ++j)
+  parallel_for(ny_, [&](std::size_t j) {
     for (std::size_t i = 0; i < nx; ++i)
       flux_cell[j * nx + i] =
           0.5 * (std::abs(qx[j * (nx + 1) + i]) + std::abs(qx[j * (nx + 1) + i + 1]));
+  });
   const auto qy = q.subspan(nxf);
   if (params_.slices.coupling != Coupling::none) {
     transverse_fluxes(h, flux_cell, nx, transverse_, qy);
@@ -249,12 +256,12 @@ void SlicedModel::tendency(std::span<const double> q, std::span<double> dhdt) co
   const std::size_t nx = grid_.nx;
   const auto qy = q.subspan(ny_ * (nx + 1));
   // Slice by slice, both directions at once, so that each row of dh/dt is written once in cache.
-  for (std::size_t j = 0; j < ny_; ++j) {
+  parallel_for(ny_, [&](std::size_t j) {
     const auto row = dhdt.subspan(j * nx, nx);
     exner_tendency(q.subspan(j * (nx + 1), nx + 1), grid_.dx, row);
     if (transverse()) // faces j and j + 1 of the slice
       add_transverse_tendency(qy.subspan(j * nx, 2 * nx), nx, dy_, row);
-  }
+  });
 }
 
 BoundaryExchange SlicedModel::boundary_exchange(std::span<const double> q) const {

@@ -21,12 +21,15 @@ void SlicedModel::fluxes_along_flow(std::span<const double> h, std::span<const d
   // §3: the surface the flow sees, slice by slice, then §2.1: its stress, all slices at once.
   fields_.bubbles = 0;
   if (params_.shear.bubble) {
-    for (std::size_t j = 0; j < ny_; ++j)
-      fields_.bubbles += separation_envelope(
+    parallel_for(ny_, [&](std::size_t j) {
+      bubbles_of_slice_[j] = separation_envelope(
           h.subspan(j * nx, nx), dx, periodic, bubble_, std::span(surface).subspan(j * nx, nx),
           std::span(in_bubble_).subspan(j * nx, nx),
           brinks_.empty() ? std::span<const unsigned char>{}
                           : std::span<const unsigned char>(brinks_).subspan(j * nx, nx));
+    });
+    for (const std::size_t count : bubbles_of_slice_)
+      fields_.bubbles += count;
   } else {
     std::copy(h.begin(), h.end(), surface.begin());
     std::fill(in_bubble_.begin(), in_bubble_.end(), 0);
@@ -38,11 +41,12 @@ void SlicedModel::fluxes_along_flow(std::span<const double> h, std::span<const d
   const double influx =
       recirculates() ? inlet_flux_ : params_.flow.influx_fraction * q_sat_law_(scales_.tau0, 0.0);
   // The rest cell by cell and slice by slice, a few slices at a time, so that their values stay
-  // in cache from the stress to the limited fluxes.
-  for (std::size_t first = 0; first < ny_; first += rows_per_block) {
-    const std::size_t rows = std::min(rows_per_block, ny_ - first);
-    fluxes_of_rows(first, rows, h, floor, influx, dt, qx);
-  }
+  // in cache from the stress to the limited fluxes; the blocks on the run's threads.
+  fit_scratch();
+  parallel_for(blocks(), [&](std::size_t block) {
+    const std::size_t first = block * rows_per_block;
+    fluxes_of_rows(first, std::min(rows_per_block, ny_ - first), h, floor, influx, dt, qx);
+  });
 }
 
 void SlicedModel::fluxes_of_rows(std::size_t first, std::size_t rows, std::span<const double> h,
@@ -53,7 +57,8 @@ void SlicedModel::fluxes_of_rows(std::size_t first, std::size_t rows, std::span<
   const bool periodic = grid_.periodic();
   const auto tau = std::span(fields_.tau).subspan(begin, n);
   const auto in_bubble = std::span(in_bubble_).subspan(begin, n);
-  const auto q_sat = std::span(q_sat_).first(n);
+  BlockScratch& scratch = scratch_.mine();
+  const auto q_sat = std::span(scratch.q_sat).first(n);
   const auto faces = qx.subspan(first * (nx + 1), rows * (nx + 1));
   // §2.1, §2.4: the stress that drives transport, over its perturbation (in place: a field
   // fewer).
@@ -69,8 +74,8 @@ void SlicedModel::fluxes_of_rows(std::size_t first, std::size_t rows, std::span<
   sand_cover_of_rows(first, rows, h, floor);
   closure_->flux_along_stress(first, rows, tau0, tau, q_sat);
   // §4.1, §4.4: relaxation towards saturation along the flow.
-  relax_flux_rows(q_sat, std::span(cover_).first(n), nx, saturation_, periodic, influx, faces,
-                  relax_work_);
+  relax_flux_rows(q_sat, std::span(scratch.cover).first(n), nx, saturation_, periodic, influx,
+                  faces, scratch.relax_work);
   if (dt > 0.0)
     limit_to_cover(first, rows, dt, qx);
 }
@@ -78,17 +83,19 @@ void SlicedModel::fluxes_of_rows(std::size_t first, std::size_t rows, std::span<
 void SlicedModel::limit_along_flow(std::span<const double> h, double dt, std::span<double> qx) {
   // h and qx in the flow's frame; the floor too.
   const auto& floor = flow_.direction > 0 ? floor_ : floor_mirrored_;
-  for (std::size_t first = 0; first < ny_; first += rows_per_block) {
+  fit_scratch();
+  parallel_for(blocks(), [&](std::size_t block) {
+    const std::size_t first = block * rows_per_block;
     const std::size_t rows = std::min(rows_per_block, ny_ - first);
     sand_cover_of_rows(first, rows, h, floor);
     limit_to_cover(first, rows, dt, qx);
-  }
+  });
 }
 
 void SlicedModel::sand_cover_of_rows(std::size_t first, std::size_t rows, std::span<const double> h,
                                      std::span<const double> floor) {
   const std::size_t begin = first * grid_.nx, n = rows * grid_.nx;
-  const auto cover = std::span(cover_).first(n);
+  const auto cover = std::span(scratch_.mine().cover).first(n);
   for (std::size_t c = 0; c < n; ++c)
     cover[c] = h[begin + c] - floor[begin + c];
 }
@@ -97,7 +104,8 @@ void SlicedModel::limit_to_cover(std::size_t first, std::size_t rows, double dt,
                                  std::span<double> qx) {
   const std::size_t nx = grid_.nx;
   limit_rows_to_sand_cover(qx.subspan(first * (nx + 1), rows * (nx + 1)),
-                           std::span(cover_).first(rows * nx), nx, grid_.dx, dt, grid_.periodic());
+                           std::span(scratch_.mine().cover).first(rows * nx), nx, grid_.dx, dt,
+                           grid_.periodic());
 }
 
 } // namespace dunes

@@ -1,11 +1,12 @@
 // Determinism: the same scene gives the same output, bit for bit, variable by variable, for the
-// 2D profile, the sliced and the full 3D fidelity. The code runs on one thread (no OpenMP, no
-// threaded FFTW), so the number of threads cannot change a result.
+// 2D profile, the sliced and the full 3D fidelity, run after run and on any number of threads
+// (`--threads`; base/parallel.hpp says why, tests/test_parallel.cpp checks the model's steps).
 #include <gtest/gtest.h>
 
 #include <netcdf.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -117,24 +118,52 @@ TEST(Determinism, RepeatedRunsInOneProcessAreBitwiseIdentical) {
   }
 }
 
+// Two runs of the fidelity's scene by the command line, each with its own `options`; outputs
+// named after `label` and k.
+std::array<std::string, 2> command_line_pair(const Fidelity& f, const std::string& label,
+                                             const std::array<std::string, 2>& options) {
+  const auto dir = test::scratch_dir("dunes_determinism_test");
+  const auto scene = test::write_file(dir / (std::string(f.name) + ".toml"), f.scene);
+  std::string set;
+  for (const auto& o : f.overrides)
+    set += " --set " + o;
+  std::array<std::string, 2> outputs;
+  for (int k = 0; k < 2; ++k) {
+    outputs[k] = (dir / (std::string(f.name) + "_" + label + std::to_string(k) + ".nc")).string();
+    const auto r = test::run_cli("run " + scene.string() + set + " -q --overwrite " + options[k] +
+                                 " -o " + outputs[k]);
+    EXPECT_EQ(r.status, 0) << r.output;
+  }
+  return outputs;
+}
+
 // Separate processes: the shear kernels plan their transforms with FFTW_ESTIMATE, since
 // FFTW_MEASURE picks among algorithms by timing them and two processes then round differently
 // (h by about 1e-16 m, tau by 1e-11 Pa after one second of a profile run).
 TEST(Determinism, RepeatedRunsOfTheCommandLineAreBitwiseIdentical) {
-  const auto dir = test::scratch_dir("dunes_determinism_test");
   for (const auto& f : fidelities) {
     SCOPED_TRACE(f.name);
-    const auto scene = test::write_file(dir / (std::string(f.name) + ".toml"), f.scene);
-    std::string set;
-    for (const auto& o : f.overrides)
-      set += " --set " + o;
-    std::string outputs[2];
-    for (int k = 0; k < 2; ++k) {
-      outputs[k] = (dir / (std::string(f.name) + "_cli_" + std::to_string(k) + ".nc")).string();
-      const auto r =
-          test::run_cli("run " + scene.string() + set + " -q --overwrite -o " + outputs[k]);
-      ASSERT_EQ(r.status, 0) << r.output;
-    }
+    const auto outputs = command_line_pair(f, "cli_", {"", ""});
     expect_bitwise_equal(outputs[0], outputs[1]);
+  }
+}
+
+// Three threads, unevenly split, in tests/test_parallel.cpp.
+TEST(Determinism, TheCommandLineGivesTheSameBitsOnOneAndTwoThreads) {
+  for (const auto& f : fidelities) {
+    SCOPED_TRACE(f.name);
+    const auto outputs = command_line_pair(f, "threads_", {"--threads 1", "--threads 2"});
+    expect_bitwise_equal(outputs[0], outputs[1]);
+  }
+}
+
+TEST(Determinism, AThreadCountOutsideItsRangeIsRefused) {
+  const auto dir = test::scratch_dir("dunes_determinism_test");
+  const auto scene = test::write_file(dir / "profile.toml", profile_scene);
+  for (const char* bad : {"0", "-1", "257", "two"}) {
+    const auto r = test::run_cli("run " + scene.string() + " -q --overwrite --threads " + bad +
+                                 " -o " + (dir / "refused.nc").string());
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
+    EXPECT_NE(r.output.find("--threads"), std::string::npos) << r.output;
   }
 }

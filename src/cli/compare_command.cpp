@@ -25,6 +25,8 @@ std::unique_ptr<CompareCommand> add_compare_command(CLI::App& app) {
       ->delimiter(',');
   c->app->add_option("-o,--output-dir", c->dir, "directory of the outputs");
   c->app->add_flag("--overwrite", c->overwrite, "replace the outputs of an earlier compare");
+  c->app->add_option("--threads", c->threads, "threads within each run (default 1)")
+      ->check(CLI::Range(1, max_threads));
   return c;
 }
 

@@ -16,7 +16,11 @@ struct CompareCommand {
   std::vector<std::string> overrides, overrides_3d;
   std::vector<std::string> fidelities{"2d", "sliced", "full"};
   bool overwrite = false; // replace the outputs of an earlier compare
+  int threads = 1;        // within each run (base/parallel.hpp)
 };
+
+// The most threads `--threads` takes.
+inline constexpr int max_threads = 256;
 
 // Adds the subcommand to `app`; the options are parsed into the returned object.
 std::unique_ptr<CompareCommand> add_compare_command(CLI::App& app);

@@ -15,6 +15,7 @@
 #include "config_command.hpp"
 #include "dunes/app/run.hpp"
 #include "dunes/app/version.hpp"
+#include "dunes/base/parallel.hpp"
 #include "dunes/io/checkpoint.hpp"
 #include "dunes/io/files.hpp"
 #include "dunes/io/netcdf.hpp"
@@ -105,6 +106,10 @@ int main(int argc, char** argv) {
   std::string restart;
   run->add_option("--restart", restart,
                   "continue the run of this checkpoint (the scene's output file continues)");
+  int threads = 1;
+  run->add_option("--threads", threads,
+                  "threads within the run (the same results for any number; default 1)")
+      ->check(CLI::Range(1, dunes::cli::max_threads));
 
   auto* check = app.add_subcommand("check", "check a scene, print its parameters and scales");
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
@@ -129,6 +134,7 @@ int main(int argc, char** argv) {
 
   if (*config->app)
     return dunes::cli::run_config_command(*config);
+  dunes::set_worker_threads(*compare->app ? compare->threads : threads);
 
   if (*sweep)
     return dunes::cli::run_sweep_command(sweep_options, argc, argv);

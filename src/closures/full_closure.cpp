@@ -23,12 +23,17 @@ FullClosure::FullClosure(std::size_t nx, std::size_t ny, double dx, double dy, b
                          const SaturationSettings& saturation)
     : nx_(nx), ny_(ny), dx_(dx), dy_(dy), periodic_x_(periodic_x), periodic_y_(periodic_y),
       saturation_(one_length(saturation)), kernel_(nx, ny, dx, dy, periodic_x, symbol),
-      tau_hat_y_(nx * ny, 0.0), y_flux_(nx * ny, 0.0), cos_angle_(rows_per_block * nx, 0.0),
-      q_sat_y_(rows_per_block * nx, 0.0), y_flux_faces_(rows_per_block * (nx + 1), 0.0),
-      relax_work_(relax_flux_work_size(nx), 0.0) {}
+      tau_hat_y_(nx * ny, 0.0), y_flux_(nx * ny, 0.0) {}
 
 void FullClosure::perturbation(std::span<const double> surface, std::span<double> tau_hat_x) {
   kernel_.perturbation(surface, tau_hat_x, tau_hat_y_);
+  // Before the model's blocks run on the workers (never inside them).
+  scratch_.fit([nx = nx_] {
+    return BlockScratch{std::vector<double>(rows_per_block * nx, 0.0),
+                        std::vector<double>(rows_per_block * nx, 0.0),
+                        std::vector<double>(rows_per_block * (nx + 1), 0.0),
+                        std::vector<double>(relax_flux_work_size(nx), 0.0)};
+  });
 }
 
 void FullClosure::stress_of_rows(std::size_t first, std::size_t rows, double tau0,
@@ -37,7 +42,7 @@ void FullClosure::stress_of_rows(std::size_t first, std::size_t rows, double tau
     throw std::invalid_argument("FullClosure: a block of more than rows_per_block rows");
   const std::size_t n = rows * nx_;
   const auto tau_hat_y = std::span<const double>(tau_hat_y_).subspan(first * nx_, n);
-  const auto cos_angle = std::span(cos_angle_).first(n);
+  const auto cos_angle = std::span(scratch_.mine().cos_angle).first(n);
   vectorised([=]() DUNES_INLINED { // bound by the square roots and divisions
     for (std::size_t c = 0; c < n; ++c) {
       const double tx = tau0 * (1.0 + tau[c]), ty = tau0 * tau_hat_y[c];
@@ -56,8 +61,9 @@ void FullClosure::flux_along_stress(std::size_t first, std::size_t rows, double 
                                     std::span<const double> tau, std::span<double> q_sat) {
   const std::size_t nx = nx_, n = rows * nx;
   const auto tau_hat_y = std::span<const double>(tau_hat_y_).subspan(first * nx, n);
-  const auto cos_angle = std::span<const double>(cos_angle_).first(n);
-  const auto q_sat_y = std::span(q_sat_y_).first(n);
+  BlockScratch& scratch = scratch_.mine();
+  const auto cos_angle = std::span<const double>(scratch.cos_angle).first(n);
+  const auto q_sat_y = std::span(scratch.q_sat_y).first(n);
   vectorised([=]() DUNES_INLINED { // bound by the divisions
     for (std::size_t c = 0; c < n; ++c) {
       // sin of the stress's angle to x, tau_y / |tau| as stress_of_rows had them; 0 where
@@ -69,8 +75,8 @@ void FullClosure::flux_along_stress(std::size_t first, std::size_t rows, double 
   });
   // Relaxed along the flow; its value at cells, the mean of a cell's two faces, feeds the
   // y-faces.
-  const auto faces = std::span(y_flux_faces_).first(rows * (nx + 1));
-  relax_flux_rows(q_sat_y, {}, nx, saturation_, periodic_x_, 0.0, faces, relax_work_);
+  const auto faces = std::span(scratch.y_flux_faces).first(rows * (nx + 1));
+  relax_flux_rows(q_sat_y, {}, nx, saturation_, periodic_x_, 0.0, faces, scratch.relax_work);
   const auto y_flux = std::span(y_flux_).subspan(first * nx, n);
   vectorised([=]() DUNES_INLINED {
     for (std::size_t r = 0; r < rows; ++r)

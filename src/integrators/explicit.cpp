@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "dunes/base/largest.hpp"
+#include "dunes/base/parallel.hpp"
 
 namespace dunes {
 
@@ -41,8 +42,10 @@ template <class Combine>
 void ExplicitStepper::euler(const SlicedModel& model, const std::vector<double>& h_from, double dt,
                             std::vector<double>& h_to, Combine combine) {
   model.tendency(q_, dhdt_);
-  for (std::size_t i = 0; i < h_to.size(); ++i)
-    h_to[i] = combine(h_from[i] + dt * dhdt_[i], i);
+  parallel_ranges(h_to.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+      h_to[i] = combine(h_from[i] + dt * dhdt_[i], i);
+  });
 }
 
 StepReport ExplicitStepper::step(SlicedModel& model, State& s, const StepControl& c,

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "dunes/base/largest.hpp"
+#include "dunes/base/parallel.hpp"
 
 namespace dunes {
 
@@ -121,12 +122,15 @@ Avalanches::Avalanches(const BedLayout& l, const AvalancheSettings& s)
 double Avalanches::steepest(std::span<const double> h) {
   // The largest drop of each run, then one division: dividing by a positive spacing keeps the
   // order, so this is exactly the largest of the pairs' slopes.
-  double slope = 0.0;
-  for (Run& r : runs_) {
+  // Runs are independent: they go over the run's threads.
+  parallel_for(runs_.size(), [&](std::size_t k) {
+    Run& r = runs_[k];
     const double *a = h.data() + r.a0, *b = h.data() + r.b0;
     r.largest_drop = largest_of(r.count, [a, b](std::size_t i) { return std::abs(b[i] - a[i]); });
+  });
+  double slope = 0.0;
+  for (const Run& r : runs_)
     slope = std::max(slope, r.largest_drop / r.spacing);
-  }
   return slope;
 }
 

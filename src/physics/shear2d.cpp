@@ -3,8 +3,6 @@
 #include "dunes/base/vectorised.hpp"
 #include "dunes/physics/shear.hpp"
 
-#include <fftw3.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -20,42 +18,29 @@ ShearSymbol geometrical_symbol(double kx, double ky, double A, double B) {
   return {c * kx * kx / k, 0.5 * c * kx * ky / k};
 }
 
+namespace {
+// Rows along x and columns along y are transformed four at a time: the chunks of the threads.
+constexpr std::size_t lines_per_chunk = 4;
+} // namespace
+
 ShearKernel2D::ShearKernel2D(std::size_t nx, std::size_t ny, double dx, double dy, bool periodic_x,
                              const ShearSymbolFunction& symbol, bool measure_plans)
     : nx_(nx), ny_(ny), n_fft_x_(padded_transform_size(nx, periodic_x)),
       dkx_(2.0 * std::numbers::pi / (static_cast<double>(n_fft_x_) * dx)),
-      dky_(2.0 * std::numbers::pi / (static_cast<double>(ny) * dy)), periodic_(periodic_x) {
-  const std::size_t modes_x = n_fft_x_ / 2 + 1, n_spec = ny * modes_x;
-  real_ = fftw_alloc_real(ny * n_fft_x_);
-  spectrum_ = reinterpret_cast<std::complex<double>*>(fftw_alloc_complex(n_spec));
-  spectrum_y_ = reinterpret_cast<std::complex<double>*>(fftw_alloc_complex(n_spec));
-  const unsigned flags = measure_plans ? FFTW_MEASURE : FFTW_ESTIMATE;
-  const int n0 = static_cast<int>(ny), n1 = static_cast<int>(n_fft_x_);
-  if (real_ && spectrum_ && spectrum_y_) {
-    auto* s = reinterpret_cast<fftw_complex*>(spectrum_);
-    auto* sy = reinterpret_cast<fftw_complex*>(spectrum_y_);
-    forward_ = fftw_plan_dft_r2c_2d(n0, n1, real_, s, flags);
-    backward_ = fftw_plan_dft_c2r_2d(n0, n1, s, real_, flags);
-    backward_y_ = fftw_plan_dft_c2r_2d(n0, n1, sy, real_, flags);
-  }
-  if (!forward_ || !backward_ || !backward_y_) {
-    for (void* p : {forward_, backward_, backward_y_})
-      if (p)
-        fftw_destroy_plan(static_cast<fftw_plan>(p));
-    fftw_free(real_);
-    fftw_free(spectrum_);
-    fftw_free(spectrum_y_);
-    throw std::runtime_error("FFTW could not plan the 2D shear transform");
-  }
+      dky_(2.0 * std::numbers::pi / (static_cast<double>(ny) * dy)), periodic_(periodic_x),
+      rows_(n_fft_x_, ny, lines_per_chunk, measure_plans),
+      spectrum_y_(fftw_complexes(rows_.chunks() * rows_.rows_per_chunk() * rows_.modes())),
+      columns_(ny, lines_per_chunk, measure_plans) {
   // FFTW's e^{-ikx} forward sign: the 1/(ny n_fft) normalisation goes into the symbols.
   const double norm = 1.0 / static_cast<double>(ny * n_fft_x_);
-  symbol_x_.resize(n_spec);
-  symbol_y_.resize(n_spec);
-  for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t m = 0; m < modes_x; ++m) {
+  const std::size_t modes_x = rows_.modes();
+  symbol_x_.resize(ny * modes_x);
+  symbol_y_.resize(ny * modes_x);
+  for (std::size_t m = 0; m < modes_x; ++m)
+    for (std::size_t j = 0; j < ny; ++j) {
       const ShearSymbol s = symbol(dkx_ * static_cast<double>(m), wavenumber_y(j));
-      symbol_x_[j * modes_x + m] = s.x * norm;
-      symbol_y_[j * modes_x + m] = s.y * norm;
+      symbol_x_[m * ny + j] = s.x * norm;
+      symbol_y_[m * ny + j] = s.y * norm;
     }
 }
 
@@ -68,20 +53,11 @@ double ShearKernel2D::max_over_modes(const std::function<double(double kx, Shear
   const std::size_t modes_x = n_fft_x_ / 2 + 1;
   const double n = static_cast<double>(ny_ * n_fft_x_); // undo the normalisation
   double largest = 0.0;
-  for (std::size_t j = 0; j < ny_; ++j)
-    for (std::size_t m = 1; m < modes_x; ++m)
-      largest =
-          std::max(largest, f(dkx_ * static_cast<double>(m),
-                              {symbol_x_[j * modes_x + m] * n, symbol_y_[j * modes_x + m] * n}));
+  for (std::size_t m = 1; m < modes_x; ++m)
+    for (std::size_t j = 0; j < ny_; ++j)
+      largest = std::max(largest, f(dkx_ * static_cast<double>(m),
+                                    {symbol_x_[m * ny_ + j] * n, symbol_y_[m * ny_ + j] * n}));
   return largest;
-}
-
-ShearKernel2D::~ShearKernel2D() {
-  for (void* p : {forward_, backward_, backward_y_})
-    fftw_destroy_plan(static_cast<fftw_plan>(p));
-  fftw_free(real_);
-  fftw_free(spectrum_);
-  fftw_free(spectrum_y_);
 }
 
 void ShearKernel2D::perturbation(std::span<const double> surface, std::span<double> tx,
@@ -99,30 +75,68 @@ void ShearKernel2D::perturbation(std::span<const double> surface, std::span<doub
       level += surface[j * nx_] + surface[j * nx_ + nx_ - 1];
     level /= static_cast<double>(2 * ny_);
   }
-  for (std::size_t j = 0; j < ny_; ++j) {
-    double* row = real_ + j * n_fft_x_;
-    for (std::size_t i = 0; i < nx_; ++i)
-      row[i] = surface[j * nx_ + i] - level;
-    std::fill(row + nx_, row + n_fft_x_, 0.0);
-  }
-  fftw_execute(static_cast<fftw_plan>(forward_));
-  const std::size_t modes = symbol_x_.size();
-  std::complex<double>* const spectrum = spectrum_;
-  std::complex<double>* const spectrum_y = spectrum_y_;
-  const std::complex<double>* const symbol_x = symbol_x_.data();
-  const std::complex<double>* const symbol_y = symbol_y_.data();
+  const std::size_t per_chunk = rows_.rows_per_chunk();
+  auto rows_of = [&](std::size_t chunk) {
+    const std::size_t first = chunk * per_chunk;
+    return std::pair(first, std::min(per_chunk, ny_ - first));
+  };
+  // Along x, row by row.
+  parallel_for(rows_.chunks(), [&](std::size_t chunk) {
+    const auto [first, count] = rows_of(chunk);
+    for (std::size_t j = first; j < first + count; ++j) {
+      double* row = rows_.real() + j * n_fft_x_;
+      for (std::size_t i = 0; i < nx_; ++i)
+        row[i] = surface[j * nx_ + i] - level;
+      std::fill(row + nx_, row + n_fft_x_, 0.0);
+    }
+    rows_.forward(chunk);
+  });
+  // Along y, column by column, with both symbols.
+  column_buffers_.fit([this] { return ColumnBuffers{columns_.buffer(), columns_.buffer()}; });
+  const std::size_t column_chunks = (rows_.modes() + lines_per_chunk - 1) / lines_per_chunk;
+  parallel_for(column_chunks, [&](std::size_t chunk) { columns_of_chunk(chunk); });
+  // Back along x, row by row.
+  parallel_for(rows_.chunks(), [&](std::size_t chunk) {
+    const auto [first, count] = rows_of(chunk);
+    const double* real = rows_.real();
+    rows_.backward(chunk);
+    for (std::size_t j = first; j < first + count; ++j)
+      std::copy(real + j * n_fft_x_, real + j * n_fft_x_ + nx_, tx.begin() + j * nx_);
+    rows_.backward_from(spectrum_y_.get(), chunk);
+    for (std::size_t j = first; j < first + count; ++j)
+      std::copy(real + j * n_fft_x_, real + j * n_fft_x_ + nx_, ty.begin() + j * nx_);
+  });
+}
+
+void ShearKernel2D::columns_of_chunk(std::size_t chunk) {
+  const std::size_t modes = rows_.modes(), ny = ny_;
+  const std::size_t first = chunk * lines_per_chunk;
+  const std::size_t count = std::min(lines_per_chunk, modes - first);
+  ColumnBuffers& b = column_buffers_.mine();
+  std::complex<double>* const spectrum = rows_.spectrum();
+  std::complex<double>* const x = b.x.get();
+  std::complex<double>* const y = b.y.get();
+  for (std::size_t c = 0; c < lines_per_chunk; ++c)
+    for (std::size_t j = 0; j < ny; ++j)
+      x[c * ny + j] = c < count ? spectrum[j * modes + first + c] : std::complex<double>{};
+  columns_.forward(x);
+  const std::complex<double>* const symbol_x = symbol_x_.data() + first * ny;
+  const std::complex<double>* const symbol_y = symbol_y_.data() + first * ny;
+  const std::size_t n = count * ny;
   vectorised([=]() DUNES_INLINED {
-    for (std::size_t k = 0; k < modes; ++k) {
-      spectrum_y[k] = finite_product(spectrum[k], symbol_y[k]);
-      spectrum[k] = finite_product(spectrum[k], symbol_x[k]);
+    for (std::size_t k = 0; k < n; ++k) {
+      y[k] = finite_product(x[k], symbol_y[k]);
+      x[k] = finite_product(x[k], symbol_x[k]);
     }
   });
-  fftw_execute(static_cast<fftw_plan>(backward_));
-  for (std::size_t j = 0; j < ny_; ++j)
-    std::copy(real_ + j * n_fft_x_, real_ + j * n_fft_x_ + nx_, tx.begin() + j * nx_);
-  fftw_execute(static_cast<fftw_plan>(backward_y_));
-  for (std::size_t j = 0; j < ny_; ++j)
-    std::copy(real_ + j * n_fft_x_, real_ + j * n_fft_x_ + nx_, ty.begin() + j * nx_);
+  columns_.backward(x);
+  columns_.backward(y);
+  std::complex<double>* const spectrum_y = spectrum_y_.get();
+  for (std::size_t c = 0; c < count; ++c)
+    for (std::size_t j = 0; j < ny; ++j) {
+      spectrum[j * modes + first + c] = x[c * ny + j];
+      spectrum_y[j * modes + first + c] = y[c * ny + j];
+    }
 }
 
 } // namespace dunes

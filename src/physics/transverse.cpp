@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "dunes/base/largest.hpp"
+#include "dunes/base/parallel.hpp"
 #include "dunes/base/vectorised.hpp"
 
 namespace dunes {
@@ -23,12 +24,15 @@ void transverse_fluxes(std::span<const double> h, std::span<const double> flux, 
                        const TransverseSettings& s, std::span<double> qy) {
   const std::size_t ny = h.size() / nx;
   const double inv_dy = 1.0 / s.dy;
-  vectorised([=]() DUNES_INLINED {
-    for (std::size_t j = 1; j < ny; ++j)
-      for (std::size_t i = 0; i < nx; ++i) {
-        const std::size_t a = (j - 1) * nx + i, b = j * nx + i;
-        qy[j * nx + i] = -face_diffusivity(s, flux[a], flux[b]) * (h[b] - h[a]) * inv_dy;
-      }
+  // Faces 1 .. ny - 1, each from its two rows; ranges of them on the run's threads.
+  parallel_ranges(ny > 0 ? ny - 1 : 0, [=](std::size_t begin, std::size_t end) {
+    vectorised([=]() DUNES_INLINED {
+      for (std::size_t j = begin + 1; j < end + 1; ++j)
+        for (std::size_t i = 0; i < nx; ++i) {
+          const std::size_t a = (j - 1) * nx + i, b = j * nx + i;
+          qy[j * nx + i] = -face_diffusivity(s, flux[a], flux[b]) * (h[b] - h[a]) * inv_dy;
+        }
+    });
   });
   for (std::size_t i = 0; i < nx; ++i) {
     double wrap = 0.0;
@@ -89,28 +93,34 @@ void limit_transverse_outflow(std::span<const double> h, std::span<const double>
       face[i] *= face[i] > 0.0 ? below_factor : above_factor;
     }
   };
-  vectorised([=]() DUNES_INLINED { // bound by the divisions
-    for (std::size_t j = 0; j < ny; ++j) {
-      const double* cover_top = h.data() + j * nx;
-      const double* cover_bottom = floor.data() + j * nx;
-      const double* faces_x = qx.data() + j * (nx + 1);
-      const double* faces_y = qy.data() + j * nx; // faces j, then j + 1 at nx further
-      double* factor = share.data() + j * nx;
-      // Every cell at once: a branch-free loop that vectorises (the quotient of a cell that gives
-      // nothing is computed and discarded).
-      for (std::size_t i = 0; i < nx; ++i) {
-        const Outflow o = outflow(cover_top[i] - cover_bottom[i], faces_x[i] - faces_x[i + 1],
-                                  dt_over_dx, dt_over_dy, faces_y[i], faces_y[i + nx]);
-        factor[i] = o.wanted > o.budget ? (1.0 - 1e-12) * o.budget / o.wanted : 1.0;
+  // Ranges of rows on the run's threads; a face between two ranges waits for both (below).
+  auto rows = [=](std::size_t begin, std::size_t end) {
+    vectorised([=]() DUNES_INLINED { // bound by the divisions
+      for (std::size_t j = begin; j < end; ++j) {
+        const double* cover_top = h.data() + j * nx;
+        const double* cover_bottom = floor.data() + j * nx;
+        const double* faces_x = qx.data() + j * (nx + 1);
+        const double* faces_y = qy.data() + j * nx; // faces j, then j + 1 at nx further
+        double* factor = share.data() + j * nx;
+        // Every cell at once: a branch-free loop that vectorises (the quotient of a cell that gives
+        // nothing is computed and discarded).
+        for (std::size_t i = 0; i < nx; ++i) {
+          const Outflow o = outflow(cover_top[i] - cover_bottom[i], faces_x[i] - faces_x[i + 1],
+                                    dt_over_dx, dt_over_dy, faces_y[i], faces_y[i + nx]);
+          factor[i] = o.wanted > o.budget ? (1.0 - 1e-12) * o.budget / o.wanted : 1.0;
+        }
+        // Face j has both its donors' factors now, and slice j has read it unscaled: scaling it
+        // while the rows are still in cache saves a second pass over the field.
+        if (j > begin)
+          scale_face(j);
       }
-      // Face j has both its donors' factors now, and slice j has read it unscaled: scaling it
-      // while the rows are still in cache saves a second pass over the field.
-      if (j > 0)
-        scale_face(j);
-    }
-    scale_face(0);
-    scale_face(ny);
-  });
+    });
+  };
+  const std::size_t ranges = parallel_ranges(ny, rows);
+  for (std::size_t r = 1; r < ranges; ++r)
+    scale_face(range_start(ny, ranges, r));
+  scale_face(0);
+  scale_face(ny);
   // On a periodic y axis faces 0 and ny are one face with one donor, so both copies were
   // scaled alike and still agree.
 }

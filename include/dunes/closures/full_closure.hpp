@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "dunes/base/parallel.hpp"
 #include "dunes/closures/stress_closure.hpp"
 #include "dunes/physics/saturation.hpp"
 #include "dunes/physics/shear2d.hpp"
@@ -49,10 +50,13 @@ private:
   ShearKernel2D kernel_;
   std::vector<double> tau_hat_y_; // the y part of the perturbation, cells
   std::vector<double> y_flux_;    // the relaxed y flux at cells (m^2/s)
-  // Of the block in hand (rows_per_block rows): cos of the stress's angle to x (its sine comes
-  // from tau_y and |tau|, still in cache), the saturated y flux q_s,y (cells), the relaxed y
-  // flux on the x-faces, the sweep's scratch.
-  std::vector<double> cos_angle_, q_sat_y_, y_flux_faces_, relax_work_;
+  // Of the block a worker has in hand (rows_per_block rows): cos of the stress's angle to x (its
+  // sine comes from tau_y and |tau|, still in cache), the saturated y flux q_s,y (cells), the
+  // relaxed y flux on the x-faces, the sweep's scratch.
+  struct BlockScratch {
+    std::vector<double> cos_angle, q_sat_y, y_flux_faces, relax_work;
+  };
+  PerWorker<BlockScratch> scratch_;
 };
 
 } // namespace dunes

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "dunes/base/grid.hpp"
+#include "dunes/base/parallel.hpp"
 #include "dunes/base/params.hpp"
 #include "dunes/closures/stress_closure.hpp"
 #include "dunes/model/flow.hpp"
@@ -111,11 +112,12 @@ private:
                       std::span<const double> floor, double influx, double dt,
                       std::span<double> qx);
   void limit_along_flow(std::span<const double> h, double dt, std::span<double> qx);
-  // The sand cover h - floor of `rows` slices from `first`, into cover_ (flow's frame).
+  // The sand cover h - floor of `rows` slices from `first`, into the worker's cover (flow's
+  // frame).
   void sand_cover_of_rows(std::size_t first, std::size_t rows, std::span<const double> h,
                           std::span<const double> floor);
   // The floor limit of the x-faces of `rows` slices from `first` (flow's frame) for their sand
-  // cover in cover_.
+  // cover in the worker's cover.
   void limit_to_cover(std::size_t first, std::size_t rows, double dt, std::span<double> qx);
   void limit_transverse(std::span<const double> h, std::span<const double> qx, double dt,
                         std::span<double> qy);
@@ -147,12 +149,19 @@ private:
   // Work buffers, allocated once (h_flow_ once a flow reverses), so that a step allocates
   // nothing. The bed in the flow's frame (a flow in -x).
   std::vector<double> h_flow_;
-  // Of the block of slices in hand (rows_per_block of them): the saturated flux (m^2/s) along
-  // the stress and then, once the closure has split it, along x; the sand cover h - floor (m);
-  // the relaxation's scratch. Like the stress over its perturbation in fields_.tau, q_s is
-  // computed over its input, the bed's slope, cell by cell in place: a separate field of
-  // slopes cost 2 % of a step of a profile of 65536 cells, whose block is its whole row.
-  std::vector<double> q_sat_, cover_, relax_work_;
+  // Of the block of slices a worker has in hand (rows_per_block of them): the saturated flux
+  // (m^2/s) along the stress and then, once the closure has split it, along x; the sand cover
+  // h - floor (m); the relaxation's scratch. Like the stress over its perturbation in
+  // fields_.tau, q_s is computed over its input, the bed's slope, cell by cell in place: a
+  // separate field of slopes cost 2 % of a step of a profile of 65536 cells, whose block is its
+  // whole row. Blocks are independent: they run on the run's threads (base/parallel.hpp).
+  struct BlockScratch {
+    std::vector<double> q_sat, cover, relax_work;
+  };
+  PerWorker<BlockScratch> scratch_;
+  void fit_scratch();
+  std::size_t blocks() const { return (ny_ + rows_per_block - 1) / rows_per_block; }
+  std::vector<std::size_t> bubbles_of_slice_; // the bubbles each slice's envelope found
   // With transverse transport: the streamwise flux at cells (m^2/s), which sets the
   // flux-proportional law, and the transverse floor limit's factor of each donor cell.
   std::vector<double> streamwise_flux_, transverse_shares_;

@@ -3,12 +3,15 @@
 //   tau_hat1(k) = A (|k| + i B k) h_s(k),   flow in +x,
 // for one profile or for a batch of slices (rows along x, stored one after another). The
 // transforms are FFTW real transforms whose plans and buffers are made once here and reused by
-// every call; a batch of rows is one planned transform. A ring uses its period as is; an open
-// domain is zero-padded (§10.2).
+// every call; a batch of rows goes chunk by chunk through one plan (physics/transforms.hpp), the
+// chunks split over the run's threads. A ring uses its period as is; an open domain is
+// zero-padded (§10.2).
 #include <complex>
 #include <cstddef>
 #include <span>
 #include <vector>
+
+#include "dunes/physics/transforms.hpp"
 
 namespace dunes {
 
@@ -30,9 +33,6 @@ public:
   // process to the next; the default estimated plans make every run bitwise reproducible.
   ShearKernel(std::size_t nx, double dx, bool periodic, double A, double B, std::size_t rows = 1,
               bool measure_plans = false);
-  ~ShearKernel();
-  ShearKernel(const ShearKernel&) = delete;
-  ShearKernel& operator=(const ShearKernel&) = delete;
 
   // Dimensionless perturbation tau_hat1 of the surface seen by the flow h_s (m), flow in +x,
   // for every row. Each row's reference level (its mean on a ring, the mean of its two ends on
@@ -42,14 +42,15 @@ public:
   std::size_t transform_size() const { return n_fft_; }
 
 private:
+  // The rows' chunk: its reference levels removed into the transform's buffer, transformed,
+  // multiplied by the symbol and transformed back into tau_hat1.
+  void perturbation_of_chunk(std::size_t chunk, std::span<const double> surface,
+                             std::span<double> tau_hat1);
   std::size_t nx_, rows_;
   std::size_t n_fft_;
   bool periodic_;
   std::vector<std::complex<double>> symbol_; // A(|k| + iBk) / n_fft for k >= 0
-  double* real_ = nullptr;                   // fftw_malloc'd, rows x n_fft
-  std::complex<double>* spectrum_ = nullptr; // fftw_malloc'd, rows x (n_fft/2+1)
-  void* forward_ = nullptr;                  // fftw_plan
-  void* backward_ = nullptr;                 // fftw_plan
+  RowTransforms transforms_;
 };
 
 // Total stress from the perturbation, physics.md §2.1: tau = tau0 (1 + tau_hat1), clipped at 0,

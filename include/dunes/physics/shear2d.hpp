@@ -2,12 +2,17 @@
 // The full 3D shear kernel: both components of the stress perturbation from a 2D Fourier symbol
 // of the surface, flow in +x, on a bed of ny x nx cells, periodic in y (a walled domain is treated
 // as periodic here) and periodic or zero-padded in x. The symbol is the constant-coefficient
-// form of §2.4 (below) or Weng's of §2.2 (weng.hpp). Plans and buffers are made once.
+// form of §2.4 (below) or Weng's of §2.2 (weng.hpp). Plans and buffers are made once. The 2D
+// transform is done as its two passes, rows along x and then columns along y, each chunk by
+// chunk through one plan (physics/transforms.hpp), the chunks split over the run's threads.
 #include <complex>
 #include <cstddef>
 #include <functional>
 #include <span>
 #include <vector>
+
+#include "dunes/base/parallel.hpp"
+#include "dunes/physics/transforms.hpp"
 
 namespace dunes {
 
@@ -28,10 +33,8 @@ public:
   // `measure_plans`: as for ShearKernel (estimated plans by default, for reproducible runs).
   ShearKernel2D(std::size_t nx, std::size_t ny, double dx, double dy, bool periodic_x,
                 const ShearSymbolFunction& symbol, bool measure_plans = false);
-  ~ShearKernel2D();
   ShearKernel2D(const ShearKernel2D&) = delete;
   ShearKernel2D& operator=(const ShearKernel2D&) = delete;
-
   // Both components of the perturbation for the surface h_s (m); its mean level is removed.
   void perturbation(std::span<const double> surface, std::span<double> tau_hat_x,
                     std::span<double> tau_hat_y);
@@ -40,17 +43,22 @@ public:
   double max_over_modes(const std::function<double(double kx, ShearSymbol)>& f) const;
 
 private:
+  // Chunk c of the columns of the row spectrum: transformed along y, multiplied by both
+  // symbols and transformed back, into the spectra of tau_hat_x and tau_hat_y.
+  void columns_of_chunk(std::size_t chunk);
   std::size_t nx_, ny_, n_fft_x_;
   double dkx_, dky_; // wavenumber spacings (1/m)
   bool periodic_;
-  double wavenumber_y(std::size_t j) const;               // of row j of the spectrum (1/m)
-  std::vector<std::complex<double>> symbol_x_, symbol_y_; // (ny, n_fft_x/2+1), over n_fft
-  double* real_ = nullptr;
-  std::complex<double>* spectrum_ = nullptr;
-  std::complex<double>* spectrum_y_ = nullptr;
-  void* forward_ = nullptr;
-  void* backward_ = nullptr;
-  void* backward_y_ = nullptr;
+  double wavenumber_y(std::size_t j) const; // of row j of the spectrum (1/m)
+  // Column by column (n_fft_x/2+1 columns of ny modes), over ny n_fft_x.
+  std::vector<std::complex<double>> symbol_x_, symbol_y_;
+  RowTransforms rows_;                         // along x; its spectrum becomes tau_hat_x's
+  FftwArray<std::complex<double>> spectrum_y_; // tau_hat_y's, laid out like rows_.spectrum()
+  ColumnTransforms columns_;                   // along y
+  struct ColumnBuffers {
+    FftwArray<std::complex<double>> x, y;
+  };
+  PerWorker<ColumnBuffers> column_buffers_;
 };
 
 } // namespace dunes
