@@ -163,8 +163,7 @@ TEST(Cli, RunGivesTheDevelopmentTimeWithItsResolution) {
   EXPECT_NE(r.output.find("interpolated between samples 0.25 s and 0.25 s apart"),
             std::string::npos)
       << r.output;
-  EXPECT_EQ(dunes::test::global_attribute(out.string(), "phase1_development_time_resolution"),
-            0.25);
+  EXPECT_EQ(dunes::test::read_all(out.string(), "phase_development_time_resolution").at(0), 0.25);
 }
 
 TEST(Cli, CompareRunsTheThreeFidelities) {

@@ -1,6 +1,6 @@
-// The book of a run's phases: an ended phase's summary, its attributes in the output and its
-// records' final t_c; a sliced bed's development time from the horns; and its part of a
-// checkpoint, which puts the attributes in a continued output again.
+// The book of a run's phases: an ended phase's summary, its variables along flow_phase in the
+// output and its records' final t_c; a sliced bed's development time from the horns; thousands
+// of phases; and its part of a checkpoint, which puts the summaries in a continued output again.
 #include <gtest/gtest.h>
 
 #include <netcdf.h>
@@ -14,6 +14,9 @@
 #include "observed_run.hpp"
 #include "scratch_files.hpp"
 
+#include "dunes/app/run.hpp"
+#include "dunes/io/param_table.hpp"
+#include "dunes/io/scene.hpp"
 #include "dunes/observers/phase_book.hpp"
 
 using namespace dunes;
@@ -24,8 +27,9 @@ std::string output_path(const char* name) {
   return (test::scratch_dir("dunes_phase_book_test") / name).string();
 }
 
-double attribute(const std::string& path, const std::string& name) {
-  return test::global_attribute(path, name);
+// The summary `name` of phase k (from 1) in the output.
+double summary(const std::string& path, const std::string& name, std::size_t k) {
+  return test::read_all(path, name).at(k - 1);
 }
 
 bool same_bits(double a, double b) {
@@ -58,10 +62,10 @@ TEST(PhaseBook, AnEndedPhaseIsSummarisedInTheOutputAndGivesItsRecordsItsTimeScal
   EXPECT_EQ(phases[1].direction, -1);
   EXPECT_EQ(phases[1].start, 1.0);
   EXPECT_EQ(phases[1].end, 2.0);
-  EXPECT_EQ(attribute(path, "phase1_direction"), 1.0);
-  EXPECT_EQ(attribute(path, "phase2_t_c"), phases[1].t_c);
-  EXPECT_EQ(attribute(path, "phase2_L_eq"), phases[1].L_eq);
-  EXPECT_TRUE(std::isnan(attribute(path, "phase1_horn_length")));
+  EXPECT_EQ(summary(path, "phase_direction", 1), 1.0);
+  EXPECT_EQ(summary(path, "phase_t_c", 2), phases[1].t_c);
+  EXPECT_EQ(summary(path, "phase_L_eq", 2), phases[1].L_eq);
+  EXPECT_FALSE(nc::File(path, nc::Mode::read).has_variable("phase_horn_length"));
   const auto t_c = test::read_all(path, "t_c");
   ASSERT_EQ(t_c.size(), 5u);
   EXPECT_EQ(t_c, (std::vector<double>{phases[0].t_c, phases[0].t_c, phases[0].t_c, phases[1].t_c,
@@ -80,11 +84,11 @@ TEST(PhaseBook, OnASlicedBedTheHornLengthGivesADevelopmentTimeToo) {
     development = o.book.horn_development_times().at(0);
   }
   EXPECT_GT(horns, 0.0);
-  EXPECT_EQ(attribute(path, "phase1_horn_length"), horns);
-  EXPECT_TRUE(same_bits(attribute(path, "phase1_development_time_horns"), development));
+  EXPECT_EQ(summary(path, "phase_horn_length", 1), horns);
+  EXPECT_TRUE(same_bits(summary(path, "phase_development_time_horns", 1), development));
 }
 
-TEST(PhaseBook, ALoadedBookPutsTheAttributesOfItsPhasesInTheOutputAgain) {
+TEST(PhaseBook, ALoadedBookPutsTheSummariesOfItsPhasesInTheOutputAgain) {
   ObservedRun run(test::observed_profile);
   run.phases({1, -1}, 0.5);
   Archive saved = Archive::saving();
@@ -103,7 +107,36 @@ TEST(PhaseBook, ALoadedBookPutsTheAttributesOfItsPhasesInTheOutputAgain) {
     o.book.serialize(loading);
     ASSERT_EQ(o.book.phases().size(), 2u);
   }
-  EXPECT_EQ(attribute(path, "phase2_direction"), -1.0);
-  EXPECT_EQ(attribute(path, "phase2_t_c"), phases[1].t_c);
-  EXPECT_EQ(attribute(path, "phase1_end"), 0.5);
+  EXPECT_EQ(summary(path, "phase_direction", 2), -1.0);
+  EXPECT_EQ(summary(path, "phase_t_c", 2), phases[1].t_c);
+  EXPECT_EQ(summary(path, "phase_end", 1), 0.5);
+}
+
+// Each phase's summary and parameters once lived in global attributes (phaseK_name), the whole
+// list rewritten at every phase's end: thousands of phases took a time growing with their square
+// (2000: 33 s, 3000: 116 s) and then failed in HDF5. Now the file's attributes do not grow with
+// the phases.
+TEST(PhaseBook, ThousandsOfShortPhasesRunToTheEndWithEverySummaryInTheOutput) {
+  constexpr std::size_t count = 2000;
+  std::string scene = "[grid]\nnx = 16\nlength = 0.2\n[initial]\nshape = \"heap\"\n"
+                      "height = 0.01\nlength = 0.08\n[output]\nevery = 1000.0\n"
+                      "[diagnostics]\nevery = 0.01\n";
+  for (std::size_t k = 0; k < count; ++k)
+    scene +=
+        std::string("[[flow.phase]]\ndirection = ") + (k % 2 ? "-1" : "1") + "\nduration = 0.01\n";
+  const std::string path = output_path("many_phases.nc");
+  RunOptions options;
+  options.output_path = path;
+  options.overwrite = true;
+  options.progress = false;
+  const RunSummary done = run_scene(parse_scene(scene, "many.toml"), options);
+  EXPECT_EQ(done.phases.size(), count);
+  const auto directions = test::read_all(path, "phase_direction");
+  ASSERT_EQ(directions.size(), count);
+  EXPECT_EQ(directions.back(), -1.0);
+  EXPECT_EQ(test::read_all(path, "param_flow_phase_direction").at(count - 2), 1.0);
+  EXPECT_NEAR(summary(path, "phase_end", count), 0.01 * count, 1e-9);
+  int attributes = 0;
+  nc_inq_natts(nc::File(path, nc::Mode::read).id(), &attributes);
+  EXPECT_LT(static_cast<std::size_t>(attributes), parameter_table().size() + 20);
 }

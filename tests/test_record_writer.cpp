@@ -107,3 +107,20 @@ TEST(RecordWriter, ItsPartOfACheckpointKeepsItsRecordsPhasesAndTimes) {
   serialize_records(again, continued.records);
   EXPECT_EQ(again.table(), saved.table());
 }
+
+// A step's rounding can leave a cover of -6e-30 m on the bare floor: in the output it would read as
+// sand below the floor (and make xarray's colour scale diverge about zero).
+TEST(RecordWriter, TheBedIsWrittenNeverBelowTheFloor) {
+  const std::string path = output_path("floor.nc");
+  ObservedRun run(test::observed_profile, {"output.every=0.5"});
+  run.phases({1}, 0.5);
+  {
+    RecordedRun recorded(run, path);
+    run.sim.run();
+    run.sim.state().h[0] = run.bed.floor[0] - 6e-30; // bare floor at x_0, as the heap leaves it
+    recorded.records.write(run.sim);
+  }
+  const auto h = test::read_all(path, "h"), surface = test::read_all(path, "h_flow");
+  EXPECT_EQ(h.at(h.size() - 128), run.bed.floor[0]);
+  EXPECT_GE(surface.at(surface.size() - 128), run.bed.floor[0]);
+}

@@ -107,6 +107,31 @@ void File::put_attribute(int var, const std::string& name, double value) {
         "writing attribute " + name);
 }
 
+void File::put_integer_attribute(int var, const std::string& name, long value) {
+  const long long v = value;
+  const bool fits = value >= NC_MIN_INT && value <= NC_MAX_INT;
+  check(nc_put_att_longlong(id_, var, name.c_str(), fits ? NC_INT : NC_INT64, 1, &v),
+        "writing attribute " + name);
+}
+
+void File::put_integer_attribute(int var, const std::string& name, std::span<const int> values) {
+  check(nc_put_att_int(id_, var, name.c_str(), NC_INT, values.size(), values.data()),
+        "writing attribute " + name);
+}
+
+void File::deflate(int var, int level, const std::vector<std::size_t>& chunk) {
+  check(nc_def_var_chunking(id_, var, NC_CHUNKED, chunk.data()), "chunking a variable");
+  check(nc_def_var_deflate(id_, var, 1, 1, level), "compressing a variable");
+}
+
+void File::fill_with(int var, double value) {
+  check(nc_def_var_fill(id_, var, 0, &value), "setting a fill value");
+}
+
+void File::fill_with(int var, int value) {
+  check(nc_def_var_fill(id_, var, 0, &value), "setting a fill value");
+}
+
 void File::end_definitions() {
   check(nc_enddef(id_), "ending definitions");
 }

@@ -442,6 +442,10 @@ std::vector<ParamSpec> build_table() {
     text("output", "checkpoint_file",
          "checkpoint file (empty: the output file's name with .ckpt appended)",
          [](SceneParams& p) -> std::string& { return p.output.checkpoint_file; }),
+    integer("output", "deflate_level", "1", closed(0, 9),
+            "zlib compression level of the output's fields (0: none; 1 compresses a flume's "
+            "output several-fold at a small cost in time, higher levels gain little)", "",
+            [](SceneParams& p) -> int& { return p.output.deflate_level; }),
   };
   // clang-format on
 }
@@ -518,6 +522,20 @@ std::string Range::describe() const {
 
 std::string ParamSpec::name() const {
   return std::string(section) + "." + std::string(key);
+}
+
+std::string output_name(const ParamSpec& spec) {
+  std::string name = "param_" + spec.name();
+  for (char& c : name)
+    if (c == '.')
+      c = '_';
+  return name;
+}
+
+Value phase_value(const ParamSpec& spec, const SceneParams& p, std::size_t k) {
+  SceneParams one; // the phase alone, so the table's accessors see it as the last one
+  one.schedule = {p.schedule.at(k)};
+  return spec.get(one);
 }
 
 std::string ParamSpec::allowed() const {

@@ -443,14 +443,11 @@ std::vector<std::pair<std::string, std::string>> Scene::effective() const {
   for (const auto& spec : parameter_table())
     if (!is_phase_key(spec))
       out.emplace_back(spec.name(), format_value(spec.get(params)));
-  for (std::size_t k = 0; k < params.schedule.size(); ++k) {
-    SceneParams one; // the phase alone, so the table's accessors see it as the last one
-    one.schedule = {params.schedule[k]};
+  for (std::size_t k = 0; k < params.schedule.size(); ++k)
     for (const auto& spec : parameter_table())
       if (is_phase_key(spec))
         out.emplace_back("flow.phase[" + std::to_string(k + 1) + "]." + std::string(spec.key),
-                         format_value(spec.get(one)));
-  }
+                         format_value(phase_value(spec, params, k)));
   return out;
 }
 

@@ -1,7 +1,7 @@
 #include "dunes/observers/phase_book.hpp"
 
 #include <cmath>
-#include <string>
+#include <string_view>
 #include <utility>
 
 #include "dunes/diagnostics/steady.hpp"
@@ -34,33 +34,30 @@ void PhaseBook::end_phase(const Simulation& s) {
                                     {steady_window_tc_ * ps.t_c, steady_tolerance_}, ps.start);
     horn_development_times_.back() = horns ? horns->start - ps.start : NAN;
   }
-  put_attributes(phases_.size() - 1);
+  put_summary(phases_.size() - 1);
 }
 
-// The global attributes of an ended phase: its summary, and on a sliced bed the horns'.
-void PhaseBook::put_attributes(std::size_t k) {
+// The summary of an ended phase in the output, and on a sliced bed the horns'.
+void PhaseBook::put_summary(std::size_t k) {
   const PhaseSummary& ps = phases_[k];
-  const std::string key = "phase" + std::to_string(ps.index + 1) + "_";
-  for (const auto& [name, value] :
-       {std::pair<const char*, double>{"direction", ps.direction},
-        {"u_star", ps.u_star},
-        {"start", ps.start},
-        {"end", ps.end},
-        {"steady", ps.steady ? 1.0 : 0.0},
-        {"development_time", ps.steady ? ps.development_time : NAN},
-        {"development_time_resolution", ps.steady ? ps.development_resolution : NAN},
-        {"L_eq", ps.L_eq},
-        {"t_c", ps.t_c},
-        {"Z", ps.last.shape.height},
-        {"Z_over_L", ps.last.Z_over_L},
-        {"Lstoss_over_L", ps.last.Lstoss_over_L},
-        {"static_fraction_never_eroded", ps.developed.never_eroded},
-        {"static_fraction_overlap", ps.developed.overlap}})
-    output_.put_global(key + name, value);
-  if (dune_.sliced()) {
-    output_.put_global(key + "development_time_horns", horn_development_times_[k]);
-    output_.put_global(key + "horn_length", horn_length_at_end_[k]);
-  }
+  const std::pair<std::string_view, double> summary[] = {
+      {"phase_direction", ps.direction},
+      {"phase_u_star", ps.u_star},
+      {"phase_start", ps.start},
+      {"phase_end", ps.end},
+      {"phase_steady", ps.steady ? 1.0 : 0.0},
+      {"phase_development_time", ps.steady ? ps.development_time : NAN},
+      {"phase_development_time_resolution", ps.steady ? ps.development_resolution : NAN},
+      {"phase_L_eq", ps.L_eq},
+      {"phase_t_c", ps.t_c},
+      {"phase_Z", ps.last.shape.height},
+      {"phase_Z_over_L", ps.last.Z_over_L},
+      {"phase_Lstoss_over_L", ps.last.Lstoss_over_L},
+      {"phase_static_fraction_never_eroded", ps.developed.never_eroded},
+      {"phase_static_fraction_overlap", ps.developed.overlap},
+      {"phase_development_time_horns", horn_development_times_[k]},
+      {"phase_horn_length", horn_length_at_end_[k]}};
+  output_.write_phase(ps.index, summary);
 }
 
 void PhaseBook::serialize(Archive& a) {
@@ -69,7 +66,7 @@ void PhaseBook::serialize(Archive& a) {
   a("horn_length_at_end", horn_length_at_end_);
   if (a.is_loading())
     for (std::size_t k = 0; k < phases_.size(); ++k)
-      put_attributes(k);
+      put_summary(k);
 }
 
 } // namespace dunes

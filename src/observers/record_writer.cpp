@@ -1,5 +1,7 @@
 #include "dunes/observers/record_writer.hpp"
 
+#include <algorithm>
+
 #include "dunes/observers/diagnostics_sampler.hpp"
 #include "dunes/simulation/simulation.hpp"
 
@@ -10,7 +12,7 @@ RecordWriter::RecordWriter(OutputWriter& output, DiagnosticsSampler& dune, const
     : output_(output), dune_(dune), every_(p.output.every),
       cell_area_(model.grid().dx * model.slice_width()),
       drag_length_(p.model.grains.density / p.model.flow.density * p.model.grains.diameter),
-      q_(model.flux_size()), slope_(model.cells()) {}
+      q_(model.flux_size()), slope_(model.cells()), h_(model.cells()), surface_(model.cells()) {}
 
 void RecordWriter::attach(Simulation& sim) {
   sim.every(every_, [this](Simulation& s) { write(s); });
@@ -24,12 +26,19 @@ void RecordWriter::write(Simulation& s) {
     slope_angles(std::span(st.h).subspan(j * grid.nx, grid.nx), grid.dx, grid.periodic(),
                  std::span(slope_).subspan(j * grid.nx, grid.nx));
   const auto& f = s.model().fields();
+  // The bed never lies below the floor; a cover of -1e-30 left by the rounding of a step would
+  // read as sand below it (and make a plot's colour scale diverge).
+  const auto floor = s.model().floor();
+  for (std::size_t i = 0; i < h_.size(); ++i) {
+    h_[i] = std::max(st.h[i], floor[i]);
+    surface_[i] = std::max(f.surface[i], floor[i]);
+  }
   const DuneSample& d = dune_.sample_now(s);
   const double since = st.time - s.phase_start();
   Snapshot snap;
   snap.time = st.time;
   snap.fields = {
-      {"h", st.h}, {"h_flow", f.surface}, {"tau", f.tau}, {"q", f.q}, {"slope_angle", slope_}};
+      {"h", h_}, {"h_flow", surface_}, {"tau", f.tau}, {"q", f.q}, {"slope_angle", slope_}};
   snap.series = {{"flow_direction", s.model().flow().direction},
                  {"u_star", s.model().flow().u_star},
                  {"sand_volume", sand_volume(st.h, s.model().floor(), cell_area_)},

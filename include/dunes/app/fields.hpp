@@ -8,14 +8,25 @@ namespace dunes {
 
 enum class FieldLocation { cell, face, series };
 
+// How a field's values are stored: real numbers, small integers (an index, a sign), or counts
+// that may pass 2^31 (64-bit integers).
+enum class FieldType { real, integer, count };
+
 // How the BMI exchanges a field: not at all, read only, or read and set by a driver.
 enum class BmiRole { none, output, input_output };
 
 struct FieldInfo {
   std::string_view name;
   std::string_view units;
-  std::string_view long_name;
+  std::string_view long_name; // short: xarray and plotting tools label axes with it
   FieldLocation location;
+  std::string_view comment = ""; // what the short name leaves out (CF attribute `comment`)
+  FieldType type = FieldType::real;
+  // flag_values and flag_meanings of a field whose values are named (CF), e.g. "-1 0 1" and
+  // "against_x stopped along_x"; empty for others.
+  std::string_view flag_values = "";
+  std::string_view flag_meanings = "";
+  bool sliced_only = false;            // a profile (one slice) has no value of it: not written
   std::string_view standard_name = ""; // CF standard name where one exists
   std::string_view csdms_name = "";    // CSDMS Standard Name: the field's BMI variable name
   BmiRole bmi = BmiRole::none;
@@ -32,6 +43,20 @@ std::span<const FieldInfo> output_fields();
 
 // The entry for `name`; throws std::out_of_range naming it if there is none.
 const FieldInfo& field_info(std::string_view name);
+
+// A phase's summary, one value per flow phase: a variable along the output's dimension
+// flow_phase, written when the phase ends (observers/phase_book.hpp); NaN until then.
+struct PhaseFieldInfo {
+  std::string_view name; // the variable's name, "phase_..."
+  std::string_view units;
+  std::string_view long_name;
+  std::string_view comment = "";
+  FieldType type = FieldType::real;
+  bool sliced_only = false;
+};
+
+// Every phase summary a run writes, in output order.
+std::span<const PhaseFieldInfo> phase_fields();
 
 // The entry that `name` names by its netCDF name, CSDMS name or alias; null if none does.
 const FieldInfo* find_field(std::string_view name);

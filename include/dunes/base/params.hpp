@@ -157,6 +157,7 @@ struct OutputParams {
   double checkpoint_every = 0.0;      // s of simulated time between checkpoints (0: none)
   double checkpoint_wall_every = 0.0; // s of wall time between checkpoints (0: none)
   std::string checkpoint_file;        // empty: "<output file>.ckpt"
+  int deflate_level = 1;              // zlib level of the output's fields (0: uncompressed)
 };
 
 struct ModelParams {

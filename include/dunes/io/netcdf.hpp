@@ -44,6 +44,14 @@ public:
   int define_variable(const std::string& name, int type, const std::vector<int>& dims);
   void put_attribute(int var, const std::string& name, const std::string& value);
   void put_attribute(int var, const std::string& name, double value);
+  void put_integer_attribute(int var, const std::string& name, long value);
+  void put_integer_attribute(int var, const std::string& name, std::span<const int> values);
+  // Compresses a variable with zlib at `level` (1 to 9) after a byte shuffle, in chunks of
+  // `chunk` elements along its dimensions; before end_definitions.
+  void deflate(int var, int level, const std::vector<std::size_t>& chunk);
+  // The value a variable reads where nothing was written.
+  void fill_with(int var, double value);
+  void fill_with(int var, int value);
   void end_definitions();
   void sync();
 

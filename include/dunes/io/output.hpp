@@ -1,9 +1,10 @@
 #pragma once
 // The run's output: one CF-1.8 netCDF-4 file with dimensions (time, x) and (time, x_face), whose
-// variables and attributes come from the field table (fields.hpp). Each record is flushed as it
-// is written, so a run stopped midway leaves a readable file. The file is created beside its
-// place (io/files.hpp) and put there once it holds its coordinates (and a restart's kept
-// records): an earlier file it replaces stays whole until then.
+// variables and attributes come from the field table (fields.hpp), and the phases' summaries and
+// parameters along a dimension flow_phase (docs/outputs.md; layout `output_layout_version`).
+// Each record is flushed as it is written, so a run stopped midway leaves a readable file. The file
+// is created beside its place (io/files.hpp) and put there once it holds its coordinates (and a
+// restart's kept records): an earlier file it replaces stays whole until then.
 #include <span>
 #include <string>
 #include <string_view>
@@ -45,21 +46,33 @@ public:
   void write(const Snapshot& s);
   // Replaces the values of a series from record `first` on (e.g. t_over_tc once t_c is known).
   void rewrite_series(std::string_view name, std::size_t first, std::span<const double> values);
-  // Adds (or replaces) a global attribute after the records began, e.g. a phase's summary.
-  void put_global(const std::string& name, double value);
+  // The summary of phase k (from 0) by the names of fields.hpp's phase_fields(); a summary on a
+  // profile of a field only a sliced bed has is dropped.
+  void write_phase(std::size_t k, std::span<const std::pair<std::string_view, double>> summary);
   // Closes the file; throws nc::WriteError if what was written did not all reach it.
   void close() { file_.close(); }
   std::size_t records() const { return records_; }
   const std::string& path() const { return path_; }
 
+  // The version of the file's layout (the global attribute output_layout_version): 2 since the
+  // phases' summaries and parameters are variables along flow_phase and the parameters
+  // attributes named param_section_key (1: attributes phaseK_name and param:section.key).
+  static constexpr int layout_version = 2;
+
 private:
   int variable(std::string_view name) const;
+  void define_fields(const std::vector<int>& record_dims, std::size_t nx, int x_dim, int face_dim,
+                     int level);
+  void define_phases(const Scene& scene, int phase_dim);
+  void write_phase_parameters(const Scene& scene);
   void copy_records(const std::string& from, std::size_t count, const std::string& run_id);
   std::string path_;
   FileBeside beside_; // before file_: the file is closed before an unplaced one is removed
   nc::File file_;
   int time_var_ = -1;
-  std::vector<std::pair<std::string, int>> vars_;
+  std::vector<std::pair<std::string, int>> vars_;       // the records' fields
+  std::vector<std::pair<std::string, int>> phase_vars_; // the phases' summaries
+  std::vector<int> phase_parameter_vars_;               // per phase key of the table, or -1
   std::size_t records_ = 0;
   std::size_t ny_ = 1;
 };

@@ -67,5 +67,11 @@ std::string format_value(const Value& v);
 
 // Keys of a [[flow.phase]] table act on the last phase of SceneParams::schedule.
 bool is_phase_key(const ParamSpec& spec);
+// The value of a phase key for the schedule's phase k (from 0).
+Value phase_value(const ParamSpec& spec, const SceneParams& p, std::size_t k);
+
+// A parameter's name in the output, CF-safe (letters, digits, underscores): "param_grid_nx" for
+// grid.nx, "param_flow_phase_u_star" for the phases' u_star (a variable along flow_phase).
+std::string output_name(const ParamSpec& spec);
 
 } // namespace dunes

@@ -3,7 +3,7 @@
 // (diagnostics_sampler.hpp) and keeps its summary, gives its records their final t_c
 // (record_writer.hpp), finds on a sliced bed the plateau of the horn length (the development
 // time from the horns, with the steady window and band of the tracker) and puts the phase's
-// global attributes in the output (docs/outputs.md).
+// summary in the output (its variables along flow_phase, docs/outputs.md).
 #include <cstddef>
 #include <vector>
 
@@ -35,12 +35,12 @@ public:
   // s per ended phase, from the phase's start (NaN: no plateau, or not a sliced bed)
   const std::vector<double>& horn_development_times() const { return horn_development_times_; }
 
-  // Saves or loads the ended phases (for checkpoints); loaded, their attributes are put in the
+  // Saves or loads the ended phases (for checkpoints); loaded, their summaries are put in the
   // output again (a continued output starts from the records alone).
   void serialize(Archive& a);
 
 private:
-  void put_attributes(std::size_t k);
+  void put_summary(std::size_t k);
 
   OutputWriter& output_;
   DiagnosticsSampler& dune_;

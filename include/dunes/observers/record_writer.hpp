@@ -1,9 +1,10 @@
 #pragma once
 // The output's records (io/output.hpp): every output.every, at every phase's end and at the end,
-// the state's fields (h, the surface the flow sees, tau, q, the slope angles), the loop's series
-// and the followed dune's (its sample at the record's time, diagnostics_sampler.hpp; on a sliced
-// bed its horns and width). A record's t_c and t_over_tc are those of the dune it shows until its
-// phase has ended; settle_phase then rewrites them with the phase's t_c.
+// the state's fields (h and the surface the flow sees, not below the floor, tau, q, the slope
+// angles), the loop's series and the followed dune's (its sample at the record's time,
+// diagnostics_sampler.hpp; on a sliced bed its horns and width). A record's t_c and t_over_tc are
+// those of the dune it shows until its phase has ended; settle_phase then rewrites them with the
+// phase's t_c.
 #include <cstddef>
 #include <vector>
 
@@ -46,6 +47,7 @@ private:
   double cell_area_;   // m^2 per unit width for one slice, m^2 for a slice of a sliced bed
   double drag_length_; // m, L_drag = (rho_p / rho_f) d
   std::vector<double> q_, slope_;
+  std::vector<double> h_, surface_; // m, the bed and the flow's surface, not below the floor
   std::vector<double> phase_of_record_, time_of_record_; // phase index, s
 };
 
