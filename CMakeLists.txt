@@ -177,6 +177,12 @@ install(TARGETS dunes_model dunes_app EXPORT dunesTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/dunes DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The figure scripts, the shipped scenes and the example, under share/dunes/: a scene's
+# initial.file is relative to its folder, so the folders are installed whole.
+install(PROGRAMS scripts/plot_run.py scripts/plot_planform.py scripts/plot_sweep.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/dunes/scripts)
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dunes/configs)
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dunes/examples)
 install(EXPORT dunesTargets NAMESPACE dunes:: DESTINATION ${DUNES_INSTALL_CMAKEDIR})
 configure_package_config_file(cmake/dunesConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/dunesConfig.cmake

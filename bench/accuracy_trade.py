@@ -106,7 +106,7 @@ def phase_numbers(path):
     sliced: the central slice), from the phase attributes."""
     with netCDF4.Dataset(path) as ds:
         phases = flume.moving_phases(ds)
-        p = lambda k, name: flume.attribute(ds, f"phase{k}_{name}")
+        p = lambda k, name: flume.phase_value(ds, k, name)
         times = [p(k, "development_time") / p(k, "t_c") for k in phases] + [math.nan] * 2
         return {"T_dev_over_tc": times[0], "T_rev_over_tc": times[1],
                 "Z_over_L": p(phases[0], "Z_over_L")}
@@ -118,8 +118,8 @@ def central_rows(ds):
     if "y" not in ds.variables:
         return np.array([0])
     y = ds["y"][:].astype(float)
-    half = 0.5 * flume.attribute(ds, "param:diagnostics.central_slice_diameters") * \
-        flume.attribute(ds, "param:grains.diameter")
+    half = 0.5 * flume.parameter(ds, "diagnostics.central_slice_diameters") * \
+        flume.parameter(ds, "grains.diameter")
     rows = np.flatnonzero(np.abs(y - 0.5 * (y[0] + y[-1])) <= half + 1e-12)
     return rows if rows.size else np.array([int(np.argmin(np.abs(y - 0.5 * (y[0] + y[-1]))))])
 
@@ -131,7 +131,7 @@ def final_profile(path):
         sand = (ds["h"][-1] - ds["h_floor"][:]).astype(float)
         if sand.ndim == 2:
             sand = sand[central_rows(ds)].mean(axis=0)
-        periodic = ds.getncattr("param:grid.boundary").strip('"') == "periodic"
+        periodic = flume.parameter(ds, "grid.boundary") == "periodic"
         counts = {n: int(ds[n][-1]) if n in ds.variables else -1
                   for n in ("steps", "flux_evaluations")}
     return x, sand, periodic, counts

@@ -5,7 +5,7 @@ The reference study's developed dunes g, h and i (Z and L, validation/data/flume
 the developed states of heaps a, b and c. For every combination of the parameters given on the
 command line this script develops heaps a, b and c to steady (the first flow phase only, with
 the scene defaults otherwise), reads the developed crest height Z and length L the model reports
-(global attributes phase1_Z and phase1_L_eq of each output), and scores the combination by the
+(the first phase's phase_Z and phase_L_eq of each output), and scores the combination by the
 sum of squared relative residuals of Z and L over the three dunes. Only shape is fitted: no
 time scale and no static fraction enters the score.
 
@@ -68,8 +68,7 @@ def develop(case, heap, overrides, nx, workdir):
         cmd += ["--set", f"{k}={v}"]
     subprocess.run(cmd, check=True, capture_output=True, text=True)
     with netCDF4.Dataset(out) as ds:
-        return float(ds.getncattr("phase1_Z")), float(ds.getncattr("phase1_L_eq")), \
-            float(ds.getncattr("phase1_steady"))
+        return tuple(float(ds[f"phase_{name}"][0]) for name in ("Z", "L_eq", "steady"))
 
 
 def main():

@@ -5,13 +5,17 @@ Usage: /usr/bin/python3 scripts/plot_run.py OUT.nc [--out PREFIX]
 
 Reads the netCDF output of `dunes run` (h, h_floor, flow_direction, sand_volume over time, x;
 optionally the diagnostics phase, t_over_tc, Z_over_L, Lstoss_over_L, crest_position, ... and
-the global attributes phase{k}_*) and writes, each only if its inputs are there:
+the phases' summaries phase_* along flow_phase) and writes, each only if its inputs are there:
 
-  PREFIX_profiles.png  h - h_floor (mm) against x (m), a panel per flow phase (at most 4): ~7
-      snapshots coloured by t/t_c since the phase began (t - t_start in s without t_over_tc),
-      the first being the last record of the previous phase. With a known development time T
-      (phase{k}_development_time) they span [start, min(end, start + 1.5 T)] (and at least the
-      record after T), the one nearest T drawn thick black; else the whole phase. If the crest
+  Units follow the scene: a flume's (flow.fluid = "water") heights in mm and times in s, a
+  desert's (air) heights in m and times in days. Titles name the scene file, not its path.
+
+  PREFIX_profiles.png  h - h_floor against x (m), a panel per moving flow phase (at most 4; a
+      stopped phase has none): ~7 snapshots coloured by t/t_c since the phase began (t - t_start
+      without t_over_tc), the first being the last record of the previous phase. With a known
+      development time T (phase_development_time) they span [start, min(end, start + 1.5 T)]
+      (and at least the record after T), the one nearest T drawn thick black and labelled with
+      the summary's T (the value every figure and the run's summary give); else the whole phase. If the crest
       moves more than a dune length over the span, the frame moves with the crest,
       x - X(t) + X(0). x is zoomed to the sand; a ring is unwrapped, x = 0 = L dotted.
   PREFIX_overlap.png   per moving phase with a known T: its initial profile shifted so that its
@@ -36,7 +40,7 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
 REQUIRED = ("x", "time", "h", "h_floor", "flow_direction", "sand_volume")
-MAX_PANELS, N_SNAPSHOTS, SAND_MM, SPAN_T = 4, 7, 0.5, 1.5
+MAX_PANELS, N_SNAPSHOTS, SAND_FRACTION, SPAN_T = 4, 7, 0.02, 1.5
 CMAP = matplotlib.colors.ListedColormap(plt.cm.viridis(np.linspace(0.0, 0.9, 256)))
 DIRECTIONS = {1: "flow +x", -1: "flow -x", 0: "stopped"}
 
@@ -66,15 +70,35 @@ def load(path):
     return ds
 
 
+def parameter(ds, key, default=None):
+    """The run's effective parameter `section.key` (the global attribute param_section_key)."""
+    return ds.attrs.get("param_" + key.replace(".", "_"), default)
+
+
+def units(ds):
+    """(height factor, unit, time factor, unit) of the scene: mm and s for a flume, m and days
+    for a desert (flow.fluid = "air")."""
+    if parameter(ds, "flow.fluid") == "air":
+        return 1.0, "m", 1.0 / 86400.0, "days"
+    return 1e3, "mm", 1.0, "s"
+
+
+def title_of(ds, path):
+    """The run's title, naming its scene file and not the folders it lies in."""
+    title = ds.attrs.get("title", os.path.basename(path))
+    head, _, scene = title.rpartition(" of ")
+    return f"{head} of {os.path.basename(scene)}" if head else os.path.basename(title)
+
+
 def domain(ds):
     """(length L, periodic?) of the grid."""
-    if "param:grid.length" in ds.attrs:
-        length = float(ds.attrs["param:grid.length"])
+    if parameter(ds, "grid.length") is not None:
+        length = float(parameter(ds, "grid.length"))
     elif "x_face" in ds.variables:
         length = float(ds.x_face[-1] - ds.x_face[0])
     else:
         length = float(ds.sizes["x"] * (ds.x[1] - ds.x[0]))
-    periodic = ds.attrs.get("param:grid.boundary", "periodic").strip('"') == "periodic"
+    periodic = parameter(ds, "grid.boundary", "periodic") == "periodic"
     return length, periodic
 
 
@@ -83,10 +107,11 @@ def var(ds, name):
 
 
 def attr(ds, k, key):
-    """Global attribute phase{k}_{key} as a float (NaN when absent or not a number)."""
+    """Phase k's summary `key` (the variable phase_KEY along flow_phase) as a float; NaN when the
+    file has none or the phase has not ended."""
     try:
-        return float(ds.attrs[f"phase{k}_{key}"])
-    except (KeyError, TypeError, ValueError):
+        return float(ds[f"phase_{key}"].values[k - 1])
+    except (KeyError, IndexError, TypeError, ValueError):
         return np.nan
 
 
@@ -162,7 +187,7 @@ def shifted(x, y, shift, length, periodic):
     return np.interp(x - shift, x, y, left=0.0, right=0.0)
 
 
-def draw_profiles(ax, x, win, length, ys, styles, xlabel="x (m)"):
+def draw_profiles(ax, x, win, length, ys, styles, xlabel="x (m)", unit="mm"):
     """Plot profiles ys (full grid) over the window `win`; return the x values used."""
     n = len(x)
     xw = x[win % n] + length * np.floor_divide(win, n)
@@ -172,15 +197,21 @@ def draw_profiles(ax, x, win, length, ys, styles, xlabel="x (m)"):
         if xw[0] < b < xw[-1]:  # periodic boundary in view
             ax.axvline(b, color="0.6", ls=":", lw=1)
     ring = f"; ring unwrapped at x = 0 = L = {length:g} m (dotted)" if xw[0] < 0 or xw[-1] > length else ""
-    ax.set(xlim=(xw[0], xw[-1]), xlabel=xlabel + ring, ylabel="h - h_floor (mm)")
+    ax.set(xlim=(xw[0], xw[-1]), xlabel=xlabel + ring, ylabel=f"h - h_floor ({unit})")
     ax.grid(alpha=0.3)
     return xw
 
 
 def plot_profiles(ds, t, plist, title):
-    """Profile snapshots through each phase's transient, one panel per phase."""
-    x, sand = ds.x.values, (ds.h - ds.h_floor).values * 1e3  # mm
+    """Profile snapshots through each moving phase's transient, one panel per phase (a stopped
+    phase changes nothing)."""
+    (hf, hu, tf, tu), x = units(ds), ds.x.values
+    sand = (ds.h - ds.h_floor).values * hf
     (length, periodic), crest, dune_len = domain(ds), var(ds, "crest_position"), var(ds, "dune_length")
+    plist = [ph for ph in plist if ph["d"]]
+    if not plist:
+        note("no moving phase: no profiles figure")
+        return None
     if len(plist) > MAX_PANELS:
         note(f"{len(plist)} flow phases, showing the first {MAX_PANELS}")
         plist = plist[:MAX_PANELS]
@@ -188,7 +219,7 @@ def plot_profiles(ds, t, plist, title):
     panels = []
     for ph in plist:
         snaps, dev = snapshots(ph, t)
-        when = (ph["tau"] if use_tc else t[ph["recs"]] - ph["t0"])[np.searchsorted(ph["recs"], snaps)]
+        when = (ph["tau"] if use_tc else (t[ph["recs"]] - ph["t0"]) * tf)[np.searchsorted(ph["recs"], snaps)]
         moves = np.zeros(len(snaps))
         if crest is not None:
             size = ph["a"]["L_eq"] if dune_len is None else dune_len[snaps[-1]]
@@ -199,19 +230,30 @@ def plot_profiles(ds, t, plist, title):
     fig, axes = plt.subplots(len(panels), 1, figsize=(9, 1.2 + 2.4 * len(panels)), squeeze=False,
                              layout="constrained")
     norm = matplotlib.colors.Normalize(0.0, max(max(p[3].max() for p in panels), 1e-9))
-    symbol, fmt = ("t/t_c", ".3f") if use_tc else ("t - t_start (s)", ".3g")
+    symbol, fmt = ("t/t_c", ".3f") if use_tc else (f"t - t_start ({tu})", ".3g")
+    least = SAND_FRACTION * max(float(np.max(sand)), 1e-30)
     for ax, (ph, snaps, dev, when, moving, profiles) in zip(axes[:, 0], panels):
-        win = window((np.array(profiles) > SAND_MM).any(axis=0), periodic)  # each panel its own x
-        styles = [dict(color="k", lw=2.4, zorder=3, label=f"{ph['sym']}: {w:{fmt}}") if i == dev else
-                  dict(color=CMAP(norm(w)), lw=1.3, label=f"{w:{fmt}}") for i, w in zip(snaps, when)]
+        win = window((np.array(profiles) > least).any(axis=0), periodic)  # each panel its own x
+        styles = [dict(color="k", lw=2.4, zorder=3, label=development_label(ph, use_tc, tf, tu))
+                  if i == dev else dict(color=CMAP(norm(w)), lw=1.3, label=f"{w:{fmt}}")
+                  for i, w in zip(snaps, when)]
         draw_profiles(ax, x, win, length, profiles, styles,
-                      "x - X(t) + X(0) (m), frame moving with the crest X" if moving else "x (m)")
-        ax.set_ylim(0, 1.1 * max(max(p[win % len(x)].max() for p in profiles), SAND_MM))
-        span = f", {ph['sym']} = {ph['T']:.3g} s, shown to {t[snaps[-1]]:.4g} s" if dev is not None else ""
-        ax.set_title(f"{ph['name']}; t = {ph['t0']:.4g} to {ph['t1']:.4g} s{span}", fontsize=9, loc="left")
+                      "x - X(t) + X(0) (m), frame moving with the crest X" if moving else "x (m)", hu)
+        ax.set_ylim(0, 1.1 * max(max(p[win % len(x)].max() for p in profiles), least))
+        span = (f", {ph['sym']} = {ph['T'] * tf:.3g} {tu}, shown to {t[snaps[-1]] * tf:.4g} {tu}"
+                if dev is not None else "")
+        ax.set_title(f"{ph['name']}; t = {ph['t0'] * tf:.4g} to {ph['t1'] * tf:.4g} {tu}{span}",
+                     fontsize=9, loc="left")
         ax.legend(title=symbol, fontsize=7, title_fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
     fig.suptitle(title, fontsize=10)
     return fig
+
+
+def development_label(ph, use_tc, tf, tu):
+    """The development time as the phase's summary gives it (not the time of the record drawn)."""
+    if use_tc:
+        return f"{ph['sym']}/t_c = {ph['T'] / ph['tc']:.3f}"
+    return f"{ph['sym']} = {ph['T'] * tf:.3g} {tu}"
 
 
 def plot_overlap(ds, t, plist, title):
@@ -220,7 +262,9 @@ def plot_overlap(ds, t, plist, title):
     if not chosen:
         note("no moving phase with a known development time: no overlap figure")
         return None
-    x, sand, never = ds.x.values, (ds.h - ds.h_floor).values * 1e3, var(ds, "static_fraction_never_eroded")
+    (hf, hu, tf, tu), never = units(ds), var(ds, "static_fraction_never_eroded")
+    x, sand = ds.x.values, (ds.h - ds.h_floor).values * hf
+    least = SAND_FRACTION * max(float(np.max(sand)), 1e-30)
     (length, periodic), crest = domain(ds), var(ds, "crest_position")
     fig, axes = plt.subplots(len(chosen), 1, figsize=(8, 0.8 + 2.6 * len(chosen)), squeeze=False,
                              layout="constrained")
@@ -238,17 +282,17 @@ def plot_overlap(ds, t, plist, title):
             note(f"phase {ph['k']}: overlap {ovl:.3f} in the file, {computed:.3f} recomputed here")
         ovl = ovl if np.isfinite(ovl) else computed
         nev = nev if np.isfinite(nev) else (never[dev] if never is not None else np.nan)
-        win = window((init > SAND_MM) | (now > SAND_MM), periodic)
+        win = window((init > least) | (now > least), periodic)
         xw = draw_profiles(ax, x, win, length, [init, now], [
-            dict(color="C0", ls="--", lw=1.5, label=f"initial (t = {t[i0]:.4g} s), crest-aligned"),
-            dict(color="k", lw=1.8, label=f"developed (t = {t[dev]:.4g} s)")])
+            dict(color="C0", ls="--", lw=1.5, label=f"initial (t = {t[i0] * tf:.4g} {tu}), crest-aligned"),
+            dict(color="k", lw=1.8, label=f"developed (t = {t[dev] * tf:.4g} {tu})")], unit=hu)
         ax.fill_between(xw, both[win % len(x)], color="C1", alpha=0.35, lw=0, label="overlap (static)")
         text = f"overlap: {ovl:.2f}" + (f"\nnever eroded: {max(nev, 0.0):.2f}" if np.isfinite(nev) else "")
         ax.text(0.02, 0.95, text, transform=ax.transAxes, va="top", fontsize=9,
                 bbox=dict(fc="w", ec="0.7", alpha=0.9))
-        ax.set_ylim(0, 1.15 * max(init.max(), now.max(), SAND_MM))
+        ax.set_ylim(0, 1.15 * max(init.max(), now.max(), least))
         ax.set_title(f"{ph['kind']}: static (overlap) = {ovl:.2f}    [phase {ph['k']}, {ph['flow']}, "
-                     f"{ph['sym']} = {ph['T']:.3g} s]", fontsize=9, loc="left")
+                     f"{development_label(ph, False, tf, tu)}]", fontsize=9, loc="left")
         ax.legend(fontsize=7, loc="upper right")
     fig.suptitle(title, fontsize=10)
     return fig
@@ -267,28 +311,28 @@ def plot_series(ds, t, plist, title):
         note("no shape diagnostics or no moving phase: no series figure")
         return None
     use_tc = all(ph["tau"] is not None for ph in moving)
+    tf, tu = units(ds)[2:]
     fig = plt.figure(figsize=(8, 1.6 + 2.1 * len(panels)), layout="constrained")
     axes = fig.subplots(len(panels) + 1, 1, squeeze=False, height_ratios=[3] * len(panels) + [1.1])
     for j, (ax, (lab, y)) in enumerate(zip(axes[:-1, 0], panels)):
         for c, ph in enumerate(moving):
             r = ph["recs"]
-            s = ph["tau"] if use_tc else t[r] - ph["t0"]
+            s = ph["tau"] if use_tc else (t[r] - ph["t0"]) * tf
             v = y[r]
             if lab.startswith("X"):  # since the phase start, also where displacement is per phase
                 v = y[r] - y[r[0]] if crest is not None else np.r_[0.0, y[r[1:]]]
                 v = v / ph["a"]["L_eq"] if scale else v
             ax.plot(s, v, color=f"C{c}", marker="." if len(r) < 60 else None, ms=4, label=ph["name"])
-            tt = ph["T"] / ph["tc"] if use_tc else ph["T"]
+            tt = ph["T"] / ph["tc"] if use_tc else ph["T"] * tf
             if np.isfinite(tt):
                 ax.axvline(tt, color=f"C{c}", ls=(4 * c, (4, 4 * max(len(moving) - 1, 1))), lw=1.2,
-                           label=f"{ph['sym']}{'/t_c' if use_tc else ''} = {tt:{'.3f' if use_tc else '.3g'}}"
-                           if j == 0 else None)
+                           label=development_label(ph, use_tc, tf, tu) if j == 0 else None)
         ax.set_ylabel(lab)
         ax.grid(alpha=0.3)
         if j:
             ax.sharex(axes[0, 0])
         ax.tick_params(labelbottom=ax is axes[-2, 0])
-    axes[-2, 0].set_xlabel("t / t_c since the phase start" if use_tc else "t - t_start (s)")
+    axes[-2, 0].set_xlabel("t / t_c since the phase start" if use_tc else f"t - t_start ({tu})")
     axes[0, 0].legend(fontsize=7)
     axes[0, 0].set_title(title, fontsize=10)
     axes[-1, 0].axis("off")
@@ -311,7 +355,7 @@ def main(argv=None):
     try:
         ds = load(args.file)
         t = ds.time.values.astype(float)  # s since the run began, as the phase attributes
-        plist, title = phases(ds, t), ds.attrs.get("title", os.path.basename(args.file))
+        plist, title = phases(ds, t), title_of(ds, args.file)
         figures = {name: plot(ds, t, plist, title) for name, plot in
                    (("profiles", plot_profiles), ("overlap", plot_overlap), ("series", plot_series))}
         for name, fig in figures.items():

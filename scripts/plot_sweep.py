@@ -11,6 +11,7 @@ table it draws. --x and --y default to the first two numeric swept parameters; m
 share an (x, y) pair (a third swept parameter) must not exist.
 """
 import argparse
+import os
 import sys
 
 import matplotlib
@@ -70,8 +71,19 @@ def main():
         if value not in params:
             fail(f"{key} {value}: allowed: the numeric swept parameters {', '.join(params)}")
 
-    fig, axes = plt.subplots(1, len(QUANTITIES), figsize=(5.2 * len(QUANTITIES), 4.2))
-    for ax, (name, label) in zip(axes, QUANTITIES):
+    fig = figure(ds, x, y, args.index)
+    path = f"{args.out}_map.png"
+    fig.savefig(path, dpi=120)
+    print(f"figure: {path}")
+
+
+def figure(ds, x, y, index):
+    """The map of every quantity over (x, y), its table printed."""
+    columns, rows = np.unique(ds[x].values).size, np.unique(ds[y].values).size
+    cell = max(0.55, min(1.1, 6.0 / max(columns, rows)))  # inches per cell: numbers stay legible
+    fig, axes = plt.subplots(1, len(QUANTITIES), squeeze=False, layout="constrained",
+                             figsize=(len(QUANTITIES) * (1.8 + cell * columns), 1.6 + cell * rows))
+    for ax, (name, label) in zip(axes[0], QUANTITIES):
         xs, ys, table = grid_of(ds, x, y, name)
         print(f"{name} (rows {y} = {', '.join(f'{v:g}' for v in ys)}; "
               f"columns {x} = {', '.join(f'{v:g}' for v in xs)})")
@@ -79,20 +91,20 @@ def main():
             print("  " + " ".join(f"{v:8.3f}" for v in row))
         image = ax.imshow(np.ma.masked_invalid(table), origin="lower", cmap="viridis",
                           aspect="auto")
+        image.cmap.set_bad("0.92")  # failed or pending members: light grey, marked n/a
         for (i, j), v in np.ndenumerate(table):
+            # dark text on the light end of the colour map, light text on the dark end
+            light = not np.isnan(v) and image.norm(v) < 0.6
             ax.text(j, i, "n/a" if np.isnan(v) else f"{v:.2f}", ha="center", va="center",
-                    color="black" if np.isnan(v) else "white", fontsize=9)
-        ax.set_xticks(range(xs.size), [f"{v:g}" for v in xs])
+                    color="white" if light else "black", fontsize=8 if cell < 0.8 else 10)
+        ax.set_xticks(range(xs.size), [f"{v:g}" for v in xs], rotation=45 if xs.size > 6 else 0)
         ax.set_yticks(range(ys.size), [f"{v:g}" for v in ys])
         ax.set_xlabel(f"{x} ({ds[x].attrs.get('units', '')})")
         ax.set_ylabel(f"{y} ({ds[y].attrs.get('units', '')})")
         ax.set_title(label)
         fig.colorbar(image, ax=ax, shrink=0.85)
-    fig.suptitle(ds.attrs.get("sweep_file", args.index), fontsize=9)
-    fig.tight_layout()
-    path = f"{args.out}_map.png"
-    fig.savefig(path, dpi=120)
-    print(f"figure: {path}")
+    fig.suptitle(os.path.basename(ds.attrs.get("sweep_file", index)), fontsize=9)
+    return fig
 
 
 if __name__ == "__main__":

@@ -94,6 +94,11 @@ std::string_view dimensions_of(FieldLocation l) {
                                     : "(time, [y,] x_face)";
 }
 
+// An output variable's label with what its comment adds: "bed elevation: above the floor".
+std::string labelled(std::string_view long_name, std::string_view comment) {
+  return std::string(long_name) + (comment.empty() ? "" : ": " + std::string(comment));
+}
+
 } // namespace
 
 std::string scene_template(Fluid fluid) {
@@ -155,9 +160,18 @@ std::string parameters_markdown() {
       << "| name | units | dimensions | meaning | CSDMS name | BMI | alias |\n"
       << "|---|---|---|---|---|---|---|\n";
   for (const auto& f : output_fields())
-    out << "| `" << f.name << "` | " << cell(f.units) << " | " << dimensions_of(f.location) << " | "
-        << cell(f.long_name) << " | " << cell(f.csdms_name) << " | "
+    out << "| `" << f.name << "` | " << cell(f.units) << " | " << dimensions_of(f.location)
+        << (f.sliced_only ? " (sliced only)" : "") << " | "
+        << cell(labelled(f.long_name, f.comment)) << " | " << cell(f.csdms_name) << " | "
         << (f.bmi == BmiRole::none ? "-" : to_string(f.bmi)) << " | " << cell(f.alias) << " |\n";
+  out << "\n## Phase summaries\n\n"
+      << "Variables along the output's dimension `flow_phase`, one value per phase, written when "
+         "the phase ends\n(NaN until then; docs/outputs.md).\n\n"
+      << "| name | units | meaning |\n|---|---|---|\n";
+  for (const auto& f : phase_fields())
+    out << "| `" << f.name << "` | " << cell(f.units) << " | "
+        << cell(labelled(f.long_name, f.comment)) << (f.sliced_only ? " (sliced only)" : "")
+        << " |\n";
   return out.str();
 }
 

@@ -60,23 +60,8 @@ inline std::string bitwise_difference(const std::string& a_path, const std::stri
     if (!x.empty() && std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) != 0)
       return std::string("the values of ") + name.data() + " differ";
   }
-  // The numeric global attributes too (the phases' summaries).
-  int attributes = 0;
-  nc_inq_natts(a.id(), &attributes);
-  for (int k = 0; k < attributes; ++k) {
-    std::array<char, NC_MAX_NAME + 1> name{};
-    nc_inq_attname(a.id(), NC_GLOBAL, k, name.data());
-    nc_type type = 0;
-    std::size_t length = 0;
-    nc_inq_att(a.id(), NC_GLOBAL, name.data(), &type, &length);
-    if (type != NC_DOUBLE || length != 1)
-      continue;
-    double x = 0.0, y = 1.0;
-    nc_get_att_double(a.id(), NC_GLOBAL, name.data(), &x);
-    if (nc_get_att_double(b.id(), NC_GLOBAL, name.data(), &y) != NC_NOERR ||
-        std::memcmp(&x, &y, sizeof x) != 0)
-      return std::string("the attribute ") + name.data() + " differs";
-  }
+  // The phases' summaries are variables too (along flow_phase); the global attributes are what
+  // the runs were told (their checkpoints' keys may differ), not what they found.
   return "";
 }
 

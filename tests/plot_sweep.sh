@@ -11,6 +11,8 @@ trap 'rm -rf "$dir"' EXIT
 /usr/bin/python3 "$src/scripts/plot_sweep.py" "$dir/sweep/index.nc" --x flow.u_star \
   --y initial.height --out "$dir/map" >"$dir/table.txt"
 [ -s "$dir/map_map.png" ] || { echo "no figure"; exit 1; }
+/usr/bin/python3 "$src/tests/plot_checks.py" sweep "$src" "$dir/sweep/index.nc" flow.u_star \
+  initial.height
 # The failed members (max_steps = 3) are blank; the done ones have a development time.
 grep -q "nan" "$dir/table.txt" || { cat "$dir/table.txt"; exit 1; }
 for bad in "$dir/sweep/member_0000.nc --out $dir/x" "$dir/sweep/index.nc --x grid.nx --out $dir/x"; do

@@ -173,7 +173,7 @@ def complete(path, case):
         phases = len(tomllib.load(f)["flow"]["phase"])
     try:
         with netCDF4.Dataset(path) as ds:
-            return f"phase{phases}_end" in ds.ncattrs()
+            return math.isfinite(flume.phase_value(ds, phases, "end"))
     except OSError:
         return False
 

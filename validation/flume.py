@@ -133,10 +133,30 @@ def attribute(ds, name):
     return float(ds.getncattr(name)) if name in ds.ncattrs() else math.nan
 
 
+def parameter(ds, key):
+    """The run's effective parameter `section.key` (the global attribute param_section_key),
+    as it was written: a number, or text for a choice."""
+    name = "param_" + key.replace(".", "_")
+    return ds.getncattr(name) if name in ds.ncattrs() else math.nan
+
+
+def phase_values(ds, name):
+    """The summary `name` of every phase (the variable phase_NAME along flow_phase), NaN for a
+    phase not ended."""
+    if f"phase_{name}" not in ds.variables:
+        return np.array([])
+    return np.ma.filled(np.ma.masked_invalid(ds[f"phase_{name}"][:]).astype(float), np.nan)
+
+
+def phase_value(ds, k, name):
+    """The summary `name` of phase k (from 1); NaN where the phase has none."""
+    values = phase_values(ds, name)
+    return float(values[k - 1]) if 0 < k <= len(values) else math.nan
+
+
 def moving_phases(ds):
-    """Indices (from 1) of the phases with flow: development, then reversal."""
-    return [k for k in range(1, 20) if f"phase{k}_direction" in ds.ncattrs()
-            and attribute(ds, f"phase{k}_direction") != 0]
+    """Indices (from 1) of the ended phases with flow: development, then reversal."""
+    return [k + 1 for k, d in enumerate(phase_values(ds, "direction")) if np.isfinite(d) and d != 0]
 
 
 def phase_records(ds, k):
@@ -166,10 +186,10 @@ def phase_end_value(ds, k, name):
 
 def migration(ds, k):
     """Crest speed (mm/s, along the phase's flow) and turnover time L/c over t_c, developed."""
-    speed = phase_end_value(ds, k, "migration_speed") * attribute(ds, f"phase{k}_direction")
+    speed = phase_end_value(ds, k, "migration_speed") * phase_value(ds, k, "direction")
     return {"speed_mm_s": 1000 * speed,
             "turnover_over_tc": phase_end_value(ds, k, "turnover_time") /
-            attribute(ds, f"phase{k}_t_c")}
+            phase_value(ds, k, "t_c")}
 
 
 def mass_error(ds):
@@ -179,16 +199,17 @@ def mass_error(ds):
 
 
 def summarise(case, path, nx):
-    """One row of what a run predicts, from its phase attributes (phase{k}_...) and series."""
+    """One row of what a run predicts, from its phase summaries (phase_... along flow_phase) and
+    series."""
     with netCDF4.Dataset(path) as ds:
-        p = lambda k, name: attribute(ds, f"phase{k}_{name}")
+        p = lambda k, name: phase_value(ds, k, name)
         moving = moving_phases(ds)
         dev = moving[0]
         row = {"case": case, "nx": nx, "mass_error": mass_error(ds), "u_star": p(dev, "u_star")}
-        tc_check = time_scale_tc(p(dev, "L_eq"), attribute(ds, "param:grains.density") /
-                                 attribute(ds, "param:flow.density"),
-                                 attribute(ds, "param:grains.diameter"), p(dev, "u_star"),
-                                 attribute(ds, "param:flow.u_threshold_tc"))
+        tc_check = time_scale_tc(p(dev, "L_eq"), parameter(ds, "grains.density") /
+                                 parameter(ds, "flow.density"),
+                                 parameter(ds, "grains.diameter"), p(dev, "u_star"),
+                                 parameter(ds, "flow.u_threshold_tc"))
         row["t_c_recomputed_rel_diff"] = tc_check / p(dev, "t_c") - 1
         if case in REVERSAL_OF:  # a reversal alone: what it starts from is the developed dune
             row.update({"start_Z_mm": 1000 * float(ds["crest_height"][0]),

@@ -209,8 +209,8 @@ def points_text(stage, digits=3):
 
 def phase_duration_and_guard(ds, k):
     """Phase k's duration (s) and whether it ended on its guard rather than on the plateau."""
-    duration = flume.attribute(ds, f"phase{k}_end") - flume.attribute(ds, f"phase{k}_start")
-    return duration, flume.attribute(ds, f"phase{k}_steady") != 1
+    duration = flume.phase_value(ds, k, "end") - flume.phase_value(ds, k, "start")
+    return duration, flume.phase_value(ds, k, "steady") != 1
 
 
 def summarise_run(config, case, nx, tolerance):
@@ -219,7 +219,7 @@ def summarise_run(config, case, nx, tolerance):
     row["config"] = config
     with netCDF4.Dataset(path) as ds:
         dev, rev = flume.moving_phases(ds)[:2]
-        row["mechanisms"] = "; ".join(f"{k}={flume.attribute(ds, 'param:' + k):g}"
+        row["mechanisms"] = "; ".join(f"{k}={flume.parameter(ds, k):g}"
                                       for k in MECHANISM_KEYS)
         for name, k in (("dev", dev), ("rev", rev)):
             row[f"{name}_duration_s"], row[f"{name}_on_guard"] = phase_duration_and_guard(ds, k)
@@ -342,13 +342,13 @@ def reversal_profiles(path):
     with netCDF4.Dataset(path) as ds:
         rev = flume.moving_phases(ds)[1]
         idx = flume.phase_records(ds, rev)
-        t = (np.asarray(ds["time"][idx]) - flume.attribute(ds, f"phase{rev}_start")) / \
-            flume.attribute(ds, f"phase{rev}_t_c")
+        t = (np.asarray(ds["time"][idx]) - flume.phase_value(ds, rev, "start")) / \
+            flume.phase_value(ds, rev, "t_c")
         chosen = [idx[np.argmin(abs(t - wanted))] for wanted in PROFILE_TIMES if wanted <= t[-1]]
         chosen.append(idx[-1])
         x = np.asarray(ds["x"][:])
-        t_all = np.asarray(ds["time"][:]) - flume.attribute(ds, f"phase{rev}_start")
-        t_c = flume.attribute(ds, f"phase{rev}_t_c")
+        t_all = np.asarray(ds["time"][:]) - flume.phase_value(ds, rev, "start")
+        t_c = flume.phase_value(ds, rev, "t_c")
         return [(t_all[i] / t_c, x + float(ds["frame_offset"][i]), np.asarray(ds["h"][i]))
                 for i in dict.fromkeys(chosen)]
 
@@ -391,13 +391,13 @@ def flow_history(path):
         stop = flume.attribute(ds, "phase2_start")
         rev = flume.attribute(ds, "phase3_start")
         drive = flume.attribute(ds, "phase3_u_star")
-        T = flume.attribute(ds, "param:flow.spin_up_time")
+        T = flume.parameter(ds, "flow.spin_up_time")
         t_c = flume.attribute(ds, "phase3_t_c")
         # the undisturbed flow's threshold u* of the bedload law (its Shields threshold)
-        u_threshold = math.sqrt(flume.attribute(ds, "param:transport.threshold_shields") *
-                                (flume.attribute(ds, "param:grains.density") /
-                                 flume.attribute(ds, "param:flow.density") - 1) *
-                                flume.GRAVITY * flume.attribute(ds, "param:grains.diameter"))
+        u_threshold = math.sqrt(flume.parameter(ds, "transport.threshold_shields") *
+                                (flume.parameter(ds, "grains.density") /
+                                 flume.parameter(ds, "flow.density") - 1) *
+                                flume.GRAVITY * flume.parameter(ds, "grains.diameter"))
     after = t >= rev
     crossing = np.flatnonzero(after & (u < 0))
     i = crossing[0]
@@ -579,7 +579,7 @@ def write_section(configs, rows, nx, mpm_coefficient, tolerance, figures, histor
     any_row = next(iter(rows.values()))
     with netCDF4.Dataset(run_path(nx, any_row["config"], any_row["case"])) as ds:
         model = ds.getncattr("source")
-        mpm_used = flume.attribute(ds, "param:transport.mpm_coefficient")
+        mpm_used = flume.parameter(ds, "transport.mpm_coefficient")
     git = lambda *a: subprocess.run(["git", *a], cwd=flume.ROOT, capture_output=True, text=True)
     # dirty: files changed other than what this writes (it names the commit, so always differs)
     changed = git("diff", "--quiet", "HEAD", "--", ".", ":(exclude)validation/mechanisms.md",

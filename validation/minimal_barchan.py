@@ -115,7 +115,7 @@ def horn_reaches(thickness, dx, edge):
 
 def run_parameters(ds):
     """What the classification needs of the run's own parameters (its output's attributes)."""
-    p = lambda key: float(ds.getncattr(f"param:{key}"))
+    p = lambda key: float(flume.parameter(ds, key))
     d = p("grains.diameter")
     return {"diameter": d, "density_ratio": p("grains.density") / p("flow.density"),
             "u_threshold_tc": p("flow.u_threshold_tc"),
@@ -302,7 +302,7 @@ def ci_check(dunes, out_dir):
         print(err)
         return 1
     with netCDF4.Dataset(out) as ds:
-        u_star = float(ds.getncattr("param:flow.u_star"))
+        u_star = float(flume.parameter(ds, "flow.u_star"))
         ds.set_auto_mask(False)
         params = run_parameters(ds)
         x, y = ds["x"][:], ds["y"][:]

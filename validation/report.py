@@ -51,16 +51,16 @@ def phase_series(path, k):
     with netCDF4.Dataset(path) as ds:
         idx = flume.phase_records(ds, k)
         get = lambda name: np.asarray(ds[name][:])[idx]
-        t = get("time") - flume.attribute(ds, f"phase{k}_start")
-        t_c = flume.attribute(ds, f"phase{k}_t_c")
-        direction = flume.attribute(ds, f"phase{k}_direction")
+        t = get("time") - flume.phase_value(ds, k, "start")
+        t_c = flume.phase_value(ds, k, "t_c")
+        direction = flume.phase_value(ds, k, "direction")
         crest = get("crest_position")
-        L_eq = flume.attribute(ds, f"phase{k}_L_eq")
+        L_eq = flume.phase_value(ds, k, "L_eq")
         return {"t": t, "t_over_tc": t / t_c, "Z_over_L": get("Z_over_L"),
                 "Lstoss_over_L": get("Lstoss_over_L"),
                 "X_over_Leq": direction * (crest - crest[0]) / L_eq,
-                "T": flume.attribute(ds, f"phase{k}_development_time"), "t_c": t_c,
-                "u_star": flume.attribute(ds, f"phase{k}_u_star")}
+                "T": flume.phase_value(ds, k, "development_time"), "t_c": t_c,
+                "u_star": flume.phase_value(ds, k, "u_star")}
 
 
 def label(key):
@@ -214,9 +214,8 @@ def code_versions(ref_nx):
     with netCDF4.Dataset(run_path(ref_nx, "a")) as ds:
         model = ds.getncattr("source")
         params = {k[6:]: ds.getncattr(k) for k in ds.ncattrs()
-                  if k.startswith("param:") and not k.startswith(("param:flow.phase",
-                                                                  "param:initial", "param:output",
-                                                                  "param:slices"))}
+                  if k.startswith("param_") and not k.startswith(("param_initial", "param_output",
+                                                                  "param_slices"))}
     scripts = subprocess.run(["git", "describe", "--always", "--dirty", "--abbrev=12"],
                              cwd=flume.ROOT, capture_output=True, text=True).stdout.strip()
     return model, scripts, params
@@ -256,7 +255,7 @@ def summary(all_rows, study):
 def section_tc(ref, study):
     text = ["## 1. The time scale t_c\n",
             "t_c = L_eq s (s − 1) g d / (u*² − u_th²)^{3/2} (physics.md §8.1), L_eq the "
-            "model's developed length (`phase1_L_eq`), s = 2.5, d = 1.15 mm, u_th = 0.007 m/s. "
+            "model's developed length (`phase_L_eq` of the first phase), s = 2.5, d = 1.15 mm, u_th = 0.007 m/s. "
             "The study's t_c (flume_cases.csv) imply the study's L_eq = t_c / t_c(1 m). The t_c "
             "of every run is recomputed here from its L_eq and parameters; the largest relative "
             f"difference to the model's own value is "
@@ -446,7 +445,7 @@ def barchan_phases(path):
     """Per moving phase of a run: the numbers of BARCHAN_QUANTITIES, and the run's cells."""
     with netCDF4.Dataset(path) as ds:
         moving = flume.moving_phases(ds)
-        a = lambda k, n: flume.attribute(ds, f"phase{k}_{n}")
+        a = lambda k, n: flume.phase_value(ds, k, n)
         cells = "x".join(str(len(ds.dimensions[d])) for d in ("x", "y") if d in ds.dimensions)
         phases = []
         for k in moving:

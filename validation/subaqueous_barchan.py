@@ -63,8 +63,8 @@ def old_horns_gone(ds, k_phase, records):
     old lee toe; nan if they never go."""
     x = ds["x"][:]
     dx = float(x[1] - x[0])
-    start = flume.attribute(ds, f"phase{k_phase}_start")
-    old = -int(flume.attribute(ds, f"phase{k_phase}_direction"))
+    start = flume.phase_value(ds, k_phase, "start")
+    old = -int(flume.phase_value(ds, k_phase, "direction"))
     edge = minimal_barchan.run_parameters(ds)["edge_height"]
     for k in records:
         thickness = ds["h"][k, :, :] - ds["h_floor"][:, :]
@@ -88,7 +88,7 @@ def phase_numbers(path):
         sliced = "y" in ds.dimensions
         phases = flume.moving_phases(ds)
         for n, k in enumerate(phases):
-            a = lambda name: flume.attribute(ds, f"phase{k}_{name}")
+            a = lambda name: flume.phase_value(ds, k, name)
             recs = flume.phase_records(ds, k)
             t = ds["time"][recs]
             sand_out = ds["sand_out"][recs]

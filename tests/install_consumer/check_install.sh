@@ -12,6 +12,13 @@ trap 'rm -rf "$tmp"' EXIT
 
 "$cmake" --install "$build" --prefix "$tmp/prefix" >"$tmp/install.log"
 "$tmp/prefix/bin/dunes" --version
+# The figure scripts and the scenes under share/dunes: a scene checks, a script runs.
+share="$tmp/prefix/share/dunes"
+"$tmp/prefix/bin/dunes" check "$share/configs/flume/case_c.toml" >/dev/null
+for script in plot_run plot_planform plot_sweep; do
+  /usr/bin/python3 "$share/scripts/$script.py" --help >/dev/null
+done
+test -f "$share/examples/reversing_flow.py"
 "$cmake" -S "$here" -B "$tmp/consumer" -G "$generator" -DCMAKE_CXX_COMPILER="$cxx" \
   -DCMAKE_BUILD_TYPE="$build_type" -DCMAKE_CXX_FLAGS="$cxx_flags" \
   -DCMAKE_PREFIX_PATH="$tmp/prefix" >"$tmp/configure.log" || {
