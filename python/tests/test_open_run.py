@@ -29,7 +29,7 @@ def test_open_run_reads_the_fields_and_metadata(run_output):
     np.testing.assert_allclose(ds["time"], [0.0, 1.0, 2.0, 3.0])  # seconds, not dates
     assert ds["tau"].attrs["units"] == "Pa"
     assert ds["q"].dims == ("time", "x_face")
-    assert ds.attrs["param:grid.nx"] == "64"
+    assert ds.attrs["param_grid_nx"] == 64
     ds.close()
 
 
