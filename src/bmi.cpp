@@ -1,15 +1,20 @@
 #include "dunes/app/bmi.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <span>
 #include <stdexcept>
 
 #include "dunes/app/fields.hpp"
 #include "dunes/app/run.hpp"
+#include "dunes/diagnostics/shape.hpp"
+#include "dunes/diagnostics/timescale.hpp"
 #include "dunes/integrators/explicit.hpp"
 #include "dunes/io/param_table.hpp"
 #include "dunes/model/model.hpp"
+#include "dunes/observers/diagnostics_sampler.hpp"
 #include "dunes/simulation/simulation.hpp"
 
 namespace dunes {
@@ -120,23 +125,123 @@ void put_element(const FieldInfo& f, void* buffer, std::size_t k, double v) {
 
 struct BmiDunes::Running {
   Scene scene;
-  SimulationSettings settings;
-  SlicedModel model;
-  Simulation sim;
-  double next_step = 0.0; // s, the length of the next Update
+  // With a schedule: the run `dunes run` wires, stepped by pausing its simulation.
+  std::unique_ptr<SceneRun> scheduled;
+  // Without one: a model and a simulation of their own, whose flow the driver sets, and the
+  // diagnostics, not attached, to measure the bed on demand.
+  struct Own {
+    std::unique_ptr<SlicedModel> model;
+    std::unique_ptr<Simulation> sim;
+    std::unique_ptr<DiagnosticsSampler> dune;
+  } driver;
+  SlicedModel& model;
+  Simulation& sim;
+  DiagnosticsSampler& dune;
+  bool finished = false;     // the schedule has ended
+  double next_step = 0.0;    // s, the length of the next Update
+  std::vector<double> slope; // degree, of the current bed
+  std::function<bool()> interrupted;
+  double interrupt_every = 0.1; // s of wall-clock time
 
-  Running(const Scene& s, InitialBed bed)
-      : scene(s), settings(simulation_settings(s.params, bed)),
-        model(s.params.model, std::move(bed.floor)),
-        sim(model, State{.h = std::move(bed.h)}, settings) {
+  Running(const Scene& s, const BmiOutput& output)
+      : scene(s), scheduled(scheduled_run(s, output)), driver(scheduled ? Own{} : own_of(s)),
+        model(scheduled ? scheduled->simulation().model() : *driver.model),
+        sim(scheduled ? scheduled->simulation() : *driver.sim),
+        dune(scheduled ? scheduled->diagnostics() : *driver.dune), slope(model.cells()) {
     refresh();
+  }
+
+  static std::unique_ptr<SceneRun> scheduled_run(const Scene& s, const BmiOutput& output) {
+    if (s.params.schedule.empty()) {
+      if (!output.path.empty())
+        throw SceneError(s.source + ": writing a run to " + output.path +
+                         " needs the scene's [[flow.phase]] schedule; without one the driver "
+                         "sets the flow and the model has no phases to record");
+      return nullptr;
+    }
+    RunOptions options;
+    options.output_path = output.path;
+    options.overwrite = output.overwrite;
+    options.command_line = "dunes BMI: " + s.source;
+    options.progress = false;
+    options.write_output = !output.path.empty();
+    options.checkpoints = false;
+    return std::make_unique<SceneRun>(s, options);
+  }
+  static Own own_of(const Scene& s) {
+    InitialBed b = initial_bed(s);
+    Own o;
+    o.model = std::make_unique<SlicedModel>(s.params.model, b.floor);
+    const SimulationSettings settings = simulation_settings(s.params, b);
+    o.sim = std::make_unique<Simulation>(*o.model, State{.h = std::move(b.h)}, settings);
+    o.dune = std::make_unique<DiagnosticsSampler>(s.params, *o.model);
+    return o;
+  }
+
+  // Refuses to step a bed that a write through GetValuePtr left non-finite or below the floor.
+  void check_bed() const {
+    const std::vector<double>& h = sim.state().h;
+    for (std::size_t i = 0; i < h.size(); ++i)
+      if (!std::isfinite(h[i]) || h[i] < model.floor()[i])
+        throw std::invalid_argument(
+            "dunes BMI: the bed (" + std::string(field_info("h").csdms_name) + ") holds " +
+            number(h[i]) + " m at cell " + std::to_string(i) +
+            ", written through its pointer: it must be finite and not below the non-erodible "
+            "floor (" +
+            number(model.floor()[i]) + " m there); nothing was stepped");
+  }
+
+  // Before each step: whether the interrupt check says stop (called every interrupt_every s).
+  std::function<bool(const Simulation&)> interrupt_poll(bool& stopped) {
+    if (!interrupted)
+      return {};
+    return [this, &stopped, last = std::chrono::steady_clock::now()](const Simulation&) mutable {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last).count() < interrupt_every)
+        return false;
+      last = now;
+      stopped = interrupted();
+      return stopped;
+    };
+  }
+
+  void refuse_flow_under_schedule(const FieldInfo& f) const {
+    if (scheduled && f.location == FieldLocation::series)
+      throw std::invalid_argument("dunes BMI: " + std::string(f.csdms_name) +
+                                  " is set by the [[flow.phase]] schedule of " + scene.source +
+                                  "; remove the schedule to set the flow from the driver");
+  }
+
+  void refuse_after_the_end() const {
+    if (finished)
+      throw std::logic_error("dunes BMI: the schedule of " + scene.source +
+                             " ended at t = " + number(sim.state().time) +
+                             " s (at its last phase's end, or where the guard stopped it); "
+                             "there is nothing more to step");
+  }
+
+  // The schedule until the simulation pauses or ends; a run the guard stopped has ended too.
+  void run_scheduled() {
+    try {
+      scheduled->run();
+    } catch (...) {
+      finished = true;
+      throw;
+    }
+    finished = !sim.paused();
   }
 
   std::vector<double>& bed() { return sim.state().h; }
 
   // The fields, and the next step, of the current bed and flow: the simulation's stepper finds
   // the step from the bed's fluxes, which leaves the model's fields at them.
-  void refresh() { next_step = sim.next_step(); }
+  void refresh() {
+    next_step = sim.next_step();
+    const Grid1D& grid = model.grid();
+    for (std::size_t j = 0; j < model.slices(); ++j)
+      slope_angles(std::span(bed()).subspan(j * grid.nx, grid.nx), grid.dx, grid.periodic(),
+                   std::span(slope).subspan(j * grid.nx, grid.nx));
+  }
 
   std::size_t grid_size(int grid) const {
     const std::size_t nx = model.grid().nx, ny = model.slices();
@@ -176,6 +281,8 @@ struct BmiDunes::Running {
       return own(fields.tau);
     if (f.name == "q")
       return own(fields.q);
+    if (f.name == "slope_angle")
+      return slope;
     throw std::logic_error("dunes BMI: no storage for " + std::string(f.csdms_name));
   }
 
@@ -241,22 +348,31 @@ void BmiDunes::Initialize(std::string config_file) {
   InitializeScene(load_scene(config_file));
 }
 
-void BmiDunes::InitializeScene(const Scene& scene) {
-  if (!scene.params.schedule.empty())
-    throw SceneError(scene.source +
-                     ": a [[flow.phase]] schedule cannot be driven through the BMI; the driver "
-                     "sets the flow (" +
-                     listed(names_of([](const FieldInfo& f) {
-                       return is_input(f) && f.location == FieldLocation::series;
-                     })) +
-                     ") between updates: remove the [[flow.phase]] tables");
-  run_.reset();
-  run_ = std::make_unique<Running>(scene, initial_bed(scene));
+void BmiDunes::InitializeScene(const Scene& scene, const BmiOutput& output) {
+  std::function<bool()> interrupted;
+  double every = 0.1;
+  if (run_) { // the interrupt check belongs to the driver, not to the scene
+    interrupted = run_->interrupted;
+    every = run_->interrupt_every;
+  }
+  run_.reset(); // an output the last scene wrote is closed before a new one may replace it
+  run_ = std::make_unique<Running>(scene, output);
+  run_->interrupted = std::move(interrupted);
+  run_->interrupt_every = every;
 }
 
 void BmiDunes::Update() {
   Running& r = running();
-  r.sim.step();
+  r.check_bed();
+  if (r.scheduled) {
+    r.refuse_after_the_end();
+    const long steps = r.sim.state().steps;
+    r.sim.pause_at(std::numeric_limits<double>::infinity(),
+                   [steps](const Simulation& s) { return s.state().steps > steps; });
+    r.run_scheduled();
+  } else {
+    r.sim.step();
+  }
   r.refresh();
 }
 
@@ -267,14 +383,88 @@ void BmiDunes::UpdateUntil(double time) {
     throw std::invalid_argument("dunes BMI: UpdateUntil(" + number(time) +
                                 " s) is not a finite time at or after the current time " +
                                 number(now) + " s");
-  if (time > now)
-    r.sim.run(time - now);
-  r.sim.state().time = time; // exactly, whatever the round-off of now + (time - now)
+  if (!(time > now))
+    return;
+  r.check_bed();
+  bool interrupted = false;
+  if (r.scheduled) {
+    r.refuse_after_the_end();
+    r.sim.pause_at(time, r.interrupt_poll(interrupted));
+    r.run_scheduled();
+  } else {
+    // The steps Simulation::run takes through a phase of its own, with the interrupt check
+    // between them (the driver's flow is the phase's).
+    const auto poll = r.interrupt_poll(interrupted);
+    while (r.sim.state().time + 1e-12 * std::max(1.0, std::abs(time)) < time &&
+           !(poll && poll(r.sim)))
+      r.sim.step(time);
+  }
+  if (!interrupted && !r.finished)
+    r.sim.state().time = time; // exactly, whatever the round-off of now + (time - now)
   r.refresh();
+  if (interrupted)
+    throw BmiInterrupted("dunes BMI: UpdateUntil(" + number(time) + " s) was interrupted at t = " +
+                         number(r.sim.state().time) + " s, after a whole step");
 }
 
 void BmiDunes::Finalize() {
+  if (run_ && run_->scheduled) {
+    std::unique_ptr<Running> r = std::move(run_);
+    // Ended as `dunes run` ends at a stop: the current phase's final record and summary.
+    if (!r->finished) {
+      r->sim.pause_at(std::numeric_limits<double>::infinity());
+      r->sim.request_stop();
+      r->scheduled->run();
+    }
+    r->scheduled->finish();
+  }
   run_.reset();
+}
+
+BmiDiagnostics BmiDunes::Diagnostics() {
+  Running& r = running();
+  BmiDiagnostics d;
+  const Simulation& sim = r.sim;
+  if (r.scheduled) {
+    const auto& samples = r.dune.tracker().samples();
+    d.phase = sim.phase() + 1;
+    d.phases = sim.phase_count();
+    d.phase_start = sim.phase_start();
+    d.finished = r.finished;
+    d.steady = r.dune.tracker().steady_now();
+    if (!samples.empty()) { // the run's own last sample: asking adds none to its series
+      const DuneSample& s = samples.back();
+      d.time = s.time;
+      d.found = s.shape.found;
+      d.crest_height = s.shape.height;
+      d.dune_length = s.shape.length;
+      d.stoss_length = s.shape.stoss;
+      d.crest_position = s.crest_position;
+      d.t_c = s.t_c;
+    }
+    return d;
+  }
+  const DuneShape shape = r.dune.shape_now(sim);
+  const TrackerSettings& t = r.dune.settings();
+  d.time = sim.state().time;
+  d.found = shape.found;
+  d.crest_height = shape.height;
+  d.dune_length = shape.length;
+  d.stoss_length = shape.stoss;
+  d.crest_position = shape.crest_x;
+  d.t_c = time_scale_tc(shape.length, t.density_ratio, t.diameter, sim.model().flow().u_star,
+                        t.u_threshold_tc);
+  return d;
+}
+
+std::span<const double> BmiDunes::Floor() {
+  return running().model.floor();
+}
+
+void BmiDunes::SetInterruptCheck(std::function<bool()> interrupted, double wall_seconds) {
+  Running& r = running();
+  r.interrupted = std::move(interrupted);
+  r.interrupt_every = wall_seconds;
 }
 
 std::string BmiDunes::GetComponentName() {
@@ -321,7 +511,28 @@ double BmiDunes::GetStartTime() {
   return 0.0;
 }
 double BmiDunes::GetEndTime() {
-  return running().scene.params.time.duration;
+  Running& r = running();
+  if (!r.scheduled)
+    return r.scene.params.time.duration;
+  if (r.finished)
+    return r.sim.state().time;
+  // The latest end the schedule allows: steady phases at their guards (none for duration_tc).
+  double end = 0.0;
+  for (const auto& ph : r.scene.params.schedule)
+    switch (ph.end) {
+    case PhaseEnd::duration:
+      end += ph.duration;
+      break;
+    case PhaseEnd::end_time:
+      end = ph.end_time;
+      break;
+    case PhaseEnd::steady:
+      end += ph.max_duration;
+      break;
+    case PhaseEnd::duration_tc:
+      return std::numeric_limits<double>::infinity();
+    }
+  return end;
 }
 std::string BmiDunes::GetTimeUnits() {
   return "s";
@@ -357,6 +568,7 @@ void BmiDunes::GetValueAtIndices(std::string name, void* dest, int* inds, int co
 void BmiDunes::SetValue(std::string name, void* src) {
   const FieldInfo& f = input(name);
   Running& r = running();
+  r.refuse_flow_under_schedule(f);
   const std::size_t n = r.size_of(f);
   for (std::size_t i = 0; i < n; ++i)
     r.check(f, i, element(f, src, i));
@@ -368,6 +580,7 @@ void BmiDunes::SetValue(std::string name, void* src) {
 void BmiDunes::SetValueAtIndices(std::string name, int* inds, int count, void* src) {
   const FieldInfo& f = input(name);
   Running& r = running();
+  r.refuse_flow_under_schedule(f);
   const std::size_t n = r.size_of(f), m = static_cast<std::size_t>(std::max(count, 0));
   for (std::size_t k = 0; k < m; ++k)
     r.check(f, checked_index(f, inds[k], n), element(f, src, k));

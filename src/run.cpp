@@ -104,7 +104,7 @@ std::optional<Archive> restart_of(const Scene& scene, const RunOptions& options,
 
 // What the summary of a run says once it has ended, beside its output and initial sand.
 void sum_up(RunSummary& summary, const Simulation& sim, std::size_t records,
-            const PhaseBook& book) {
+            const std::vector<PhaseSummary>& phases, const std::vector<double>& horn_times) {
   const SlicedModel& model = sim.model();
   const auto& st = sim.state();
   summary.end_time = st.time;
@@ -120,44 +120,79 @@ void sum_up(RunSummary& summary, const Simulation& sim, std::size_t records,
   summary.records = records;
   summary.cells = model.cells();
   summary.slices = model.slices();
-  summary.phases = book.phases();
-  summary.horn_development_times = book.horn_development_times();
+  summary.phases = phases;
+  summary.horn_development_times = horn_times;
 }
 
 } // namespace
 
-RunSummary run_scene(const Scene& scene, const RunOptions& options) {
+struct SceneRun::Parts {
+  Scene scene;
+  RunOptions options;
+  RunSummary summary;
+  std::unique_ptr<SlicedModel> model;
+  std::unique_ptr<OutputWriter> output;
+  std::unique_ptr<Simulation> sim;
+  std::vector<FlowPhaseParams> schedule;
+  std::unique_ptr<DiagnosticsSampler> dune;
+  std::unique_ptr<RecordWriter> records;
+  std::unique_ptr<PhaseBook> book;
+  std::unique_ptr<Checkpointer> checkpoints;
+  std::unique_ptr<Progress> progress;
+  bool closed = false;
+
+  void close() {
+    if (output && !closed)
+      output->close();
+    closed = true;
+  }
+};
+
+SceneRun::SceneRun(const Scene& scene_in, const RunOptions& options_in)
+    : parts_(std::make_unique<Parts>()) {
+  Parts& r = *parts_;
+  r.scene = scene_in;
+  r.options = options_in;
+  const Scene& scene = r.scene;
+  const RunOptions& options = r.options;
+  RunSummary& summary = r.summary;
   const auto& p = scene.params;
   InitialBed bed = initial_bed(scene);
-  SlicedModel model(p.model, bed.floor);
+  r.model = std::make_unique<SlicedModel>(p.model, bed.floor);
+  SlicedModel& model = *r.model;
   const Grid1D& grid = model.grid();
 
-  RunSummary summary;
-  summary.output_path = options.output_path.empty() ? p.output.file : options.output_path;
   summary.initial_volume = sand_volume(bed.h, bed.floor, grid.dx * model.slice_width());
-  const std::string checkpoint = checkpoint_path(p, summary.output_path);
-  check_run_files(
-      scene, {summary.output_path, options.output_path.empty() ? "output.file" : "-o", checkpoint,
-              p.output.checkpoint_file.empty() ? "checkpoint" : "output.checkpoint_file",
-              options.restart, options.overwrite || !options.restart.empty()});
-  std::string run_id;
-  std::optional<Archive> restart = restart_of(scene, options, checkpoint, run_id);
-  OutputWriter output(summary.output_path, grid, bed.floor, scene,
-                      {options.command_line, options.overwrite, restart.has_value(),
-                       restart ? RecordWriter::records_in(*restart) : 0, run_id},
-                      model.slices(), p.model.slices.width);
-  // A fresh run replaced the output: the checkpoint of the run it replaced goes with it (it would
-  // continue records that are gone).
-  if (!restart)
-    std::filesystem::remove(checkpoint);
+  std::optional<Archive> restart;
+  std::string checkpoint, run_id;
+  if (options.write_output) {
+    summary.output_path = options.output_path.empty() ? p.output.file : options.output_path;
+    checkpoint = checkpoint_path(p, summary.output_path);
+    check_run_files(
+        scene, {summary.output_path, options.output_path.empty() ? "output.file" : "-o", checkpoint,
+                p.output.checkpoint_file.empty() ? "checkpoint" : "output.checkpoint_file",
+                options.restart, options.overwrite || !options.restart.empty()});
+    restart = restart_of(scene, options, checkpoint, run_id);
+    r.output = std::make_unique<OutputWriter>(
+        summary.output_path, grid, bed.floor, scene,
+        RunInfo{options.command_line, options.overwrite, restart.has_value(),
+                restart ? RecordWriter::records_in(*restart) : 0, run_id},
+        model.slices(), p.model.slices.width);
+    // A fresh run replaced the output: the checkpoint of the run it replaced goes with it (it
+    // would continue records that are gone).
+    if (!restart)
+      std::filesystem::remove(checkpoint);
+  }
 
   const SimulationSettings settings = simulation_settings(p, bed);
   State state;
   state.h = std::move(bed.h);
-  Simulation sim(model, std::move(state), settings);
-  const auto schedule = schedule_of(p);
-  DiagnosticsSampler dune(p, model);
-  sim.set_phases(phases_of(schedule, dune));
+  r.sim = std::make_unique<Simulation>(model, std::move(state), settings);
+  Simulation& sim = *r.sim;
+  r.schedule = schedule_of(p);
+  r.dune = std::make_unique<DiagnosticsSampler>(p, model);
+  DiagnosticsSampler& dune = *r.dune;
+  sim.set_phases(phases_of(r.schedule, dune));
 
   // The observers, in the order they see each moment: the caller's after_step first, the
   // diagnostics before the records that show them, the records before the phase book rewrites
@@ -165,44 +200,77 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   if (options.after_step)
     sim.every_step(options.after_step);
   dune.attach(sim);
-  RecordWriter records(output, dune, p, model);
-  records.attach(sim);
-  PhaseBook book(output, dune, records, p);
-  book.attach(sim);
+  if (r.output) {
+    r.records = std::make_unique<RecordWriter>(*r.output, dune, p, model);
+    r.records->attach(sim);
+    r.book = std::make_unique<PhaseBook>(*r.output, dune, *r.records, p);
+    r.book->attach(sim);
+  }
   sim.every_step([&options, &summary](Simulation& s) {
     if ((options.stop && *options.stop) || s.state().time >= options.stop_at) {
       s.request_stop();
       summary.interrupted = true;
     }
   });
-  Checkpointer checkpoints(sim, checkpoint, scene, run_id);
-  checkpoints.keep(dune);
-  checkpoints.keep(records);
-  checkpoints.keep(book);
-  // The sand the run began with, for its mass balance: a restart keeps the first run's.
-  checkpoints.keep("run", [&summary](Archive& a) { a("initial_volume", summary.initial_volume); });
-  checkpoints.attach(p.output.checkpoint_every, p.output.checkpoint_wall_every);
-  if (restart)
-    checkpoints.restore(*restart);
+  if (r.output && options.checkpoints) {
+    r.checkpoints = std::make_unique<Checkpointer>(sim, checkpoint, scene, run_id);
+    Checkpointer& checkpoints = *r.checkpoints;
+    checkpoints.keep(dune);
+    checkpoints.keep(*r.records);
+    checkpoints.keep(*r.book);
+    // The sand the run began with, for its mass balance: a restart keeps the first run's.
+    checkpoints.keep("run",
+                     [&summary](Archive& a) { a("initial_volume", summary.initial_volume); });
+    checkpoints.attach(p.output.checkpoint_every, p.output.checkpoint_wall_every);
+    if (restart)
+      checkpoints.restore(*restart);
+  }
 
-  Progress progress(
-      schedule, [&dune] { return dune.tracker().steady_fill(); }, stderr, options.progress_label);
-  if (options.progress)
-    sim.every_wall(p.output.progress_every, [&progress](Simulation& s) { progress.update(s); });
+  if (options.progress) {
+    r.progress = std::make_unique<Progress>(
+        r.schedule, [&dune] { return dune.tracker().steady_fill(); }, stderr,
+        options.progress_label);
+    sim.every_wall(p.output.progress_every,
+                   [progress = r.progress.get()](Simulation& s) { progress->update(s); });
+  }
+}
+
+SceneRun::~SceneRun() = default;
+
+Simulation& SceneRun::simulation() {
+  return *parts_->sim;
+}
+DiagnosticsSampler& SceneRun::diagnostics() {
+  return *parts_->dune;
+}
+
+void SceneRun::run() {
   try {
-    sim.run();
+    parts_->sim->run();
   } catch (const nc::WriteError&) {
     throw;
   } catch (...) { // the guard's final record is in the output: it must be closed whole
-    output.close();
+    parts_->close();
     throw;
   }
-  output.close();
-  if (options.progress)
-    progress.finish(sim);
+}
 
-  sum_up(summary, sim, records.records(), book);
-  return summary;
+RunSummary SceneRun::finish() {
+  Parts& r = *parts_;
+  r.close();
+  if (r.progress)
+    r.progress->finish(*r.sim);
+  static const std::vector<PhaseSummary> no_phases;
+  sum_up(r.summary, *r.sim, r.records ? r.records->records() : 0,
+         r.book ? r.book->phases() : no_phases,
+         r.book ? r.book->horn_development_times() : std::vector<double>{});
+  return r.summary;
+}
+
+RunSummary run_scene(const Scene& scene, const RunOptions& options) {
+  SceneRun run(scene, options);
+  run.run();
+  return run.finish();
 }
 
 } // namespace dunes

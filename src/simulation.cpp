@@ -191,7 +191,13 @@ void Simulation::run(double duration) {
   run();
 }
 
+void Simulation::pause_at(double time, std::function<bool(const Simulation&)> pause) {
+  pause_time_ = time;
+  pause_ = std::move(pause);
+}
+
 void Simulation::run() {
+  paused_ = false;
   if (!resume_) {
     for (auto& s : on_time_) {
       s.origin = s.next = state_.time;
@@ -236,6 +242,10 @@ void Simulation::run() {
         f(*this);
     }
     const bool stopped = run_phase(phase_ == 0 && !resumed);
+    if (paused_) { // the phase goes on at the next run()
+      resume_ = true;
+      return;
+    }
     for (auto& f : on_end_)
       f(*this);
     if (stopped)
@@ -308,7 +318,11 @@ bool Simulation::run_phase(bool first) {
         stopped = true;
         break;
       }
-      double target = end;
+      if (state_.time + slack >= pause_time_ || (pause_ && pause_(*this))) {
+        paused_ = true;
+        return false;
+      }
+      double target = std::min(end, pause_time_);
       for (const auto& s : on_time_)
         target = std::min(target, s.next);
       if (follows_drive())

@@ -15,6 +15,8 @@
 #include "dunes/app/run.hpp"
 #include "dunes/base/grid.hpp"
 #include "dunes/simulation/simulation.hpp"
+#include "netcdf_compare.hpp"
+#include "scratch_files.hpp"
 
 using namespace dunes;
 
@@ -114,17 +116,39 @@ TEST(BmiControl, FinalizeEndsTheModelAndInitializeStartsAgain) {
   EXPECT_EQ(m.GetCurrentTime(), 0.0);
 }
 
-TEST(BmiControl, AScheduleIsRefusedBecauseTheDriverSetsTheFlow) {
-  const Scene s =
-      parse_scene(small_heap + "[[flow.phase]]\ndirection = -1\nduration = 5.0\n", "<scheduled>");
-  BmiDunes m;
-  try {
-    m.InitializeScene(s);
-    FAIL() << "a scene with a schedule was accepted";
-  } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("<scheduled>"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(direction), std::string::npos) << e.what();
-  }
+TEST(BmiControl, ABedWrittenThroughThePointerBelowTheFloorIsRefusedAtTheNextUpdate) {
+  BmiDunes m = initialized();
+  m.UpdateUntil(0.5);
+  auto* h = static_cast<double*>(m.GetValuePtr(bed));
+  const std::vector<double> before(h, h + 64);
+  h[7] = m.Floor()[7] - 1.0;
+  EXPECT_NE(message_of([&] { m.Update(); }).find("cell 7"), std::string::npos);
+  EXPECT_NE(message_of([&] { m.UpdateUntil(1.0); }).find("below the non-erodible floor"),
+            std::string::npos);
+  EXPECT_EQ(m.GetCurrentTime(), 0.5); // nothing was stepped
+  h[7] = before[7];
+  m.UpdateUntil(1.0);
+  EXPECT_EQ(m.GetCurrentTime(), 1.0);
+}
+
+TEST(BmiControl, AnInterruptCheckEndsUpdateUntilAtTheLastWholeStep) {
+  BmiDunes m = initialized();
+  int calls = 0;
+  m.SetInterruptCheck([&calls] { return ++calls == 3; }, 0.0);
+  EXPECT_THROW(m.UpdateUntil(20.0), BmiInterrupted);
+  EXPECT_EQ(calls, 3);
+  const double t = m.GetCurrentTime();
+  EXPECT_GT(t, 0.0);
+  EXPECT_LT(t, 20.0);
+  // The same bed as the whole steps to that time taken without interruption.
+  BmiDunes plain = initialized();
+  while (plain.GetCurrentTime() < t)
+    plain.Update();
+  EXPECT_EQ(plain.GetCurrentTime(), t);
+  EXPECT_EQ(values(plain, bed), values(m, bed));
+  m.SetInterruptCheck({}, 0.0);
+  m.UpdateUntil(2.0 * t); // it goes on from there
+  EXPECT_EQ(m.GetCurrentTime(), 2.0 * t);
 }
 
 TEST(BmiControl, AReversedFlowSetByTheDriverIsTheMirrorImage) {
@@ -139,6 +163,119 @@ TEST(BmiControl, AReversedFlowSetByTheDriverIsTheMirrorImage) {
   std::vector<double> back = values(reversed, bed);
   mirror_cells(back);
   EXPECT_EQ(back, values(forward, bed));
+}
+
+// A heap under a flow that runs 2 s, stops for 1 s and runs back for 2 s.
+const std::string reversal = "[[flow.phase]]\ndirection = 1\nduration = 2.0\n"
+                             "[[flow.phase]]\ndirection = 0\nduration = 1.0\n"
+                             "[[flow.phase]]\ndirection = -1\nduration = 2.0\n";
+
+int direction_of(BmiDunes& m) {
+  int d = 2;
+  m.GetValue(direction, &d);
+  return d;
+}
+
+Scene scheduled(const std::string& schedule = reversal) {
+  return parse_scene(small_heap + schedule, "<scheduled>", {"output.every=0.5"});
+}
+
+TEST(BmiSchedule, AModelFollowsItsScheduleAsDunesRunDoes) {
+  // The run's own bed, bit for bit: the BMI steps the run that `dunes run` wires.
+  RunOptions quiet;
+  quiet.progress = false;
+  quiet.write_output = false;
+  SceneRun run(scheduled(), quiet);
+  run.run();
+
+  BmiDunes m = initialized(scheduled());
+  EXPECT_EQ(m.GetEndTime(), 5.0);
+  m.UpdateUntil(2.0); // the first phase's end: the stopped flow has begun
+  EXPECT_EQ(m.GetCurrentTime(), 2.0);
+  EXPECT_EQ(direction_of(m), 0);
+  EXPECT_EQ(m.Diagnostics().phase, 2u);
+  m.UpdateUntil(3.0);
+  EXPECT_EQ(direction_of(m), -1);
+  EXPECT_EQ(m.Diagnostics().phase, 3u);
+  m.UpdateUntil(5.0);
+  EXPECT_EQ(m.GetCurrentTime(), 5.0);
+  EXPECT_TRUE(m.Diagnostics().finished);
+  EXPECT_EQ(values(m, bed), run.simulation().state().h);
+}
+
+TEST(BmiSchedule, TheScheduleSetsTheFlowAndItsEndIsTheModelsEnd) {
+  BmiDunes m = initialized(scheduled());
+  double fast = 0.09;
+  EXPECT_NE(message_of([&] { m.SetValue(u_star, &fast); }).find("[[flow.phase]]"),
+            std::string::npos);
+  m.UpdateUntil(100.0); // stops at the schedule's end
+  EXPECT_EQ(m.GetCurrentTime(), 5.0);
+  EXPECT_EQ(m.GetEndTime(), 5.0);
+  EXPECT_THROW(m.Update(), std::logic_error);
+  EXPECT_THROW(m.UpdateUntil(6.0), std::logic_error);
+}
+
+TEST(BmiSchedule, UpdateTakesOneStepOfTheSchedule) {
+  BmiDunes m = initialized(scheduled());
+  for (int i = 0; i < 3; ++i) {
+    const double t = m.GetCurrentTime(), dt = m.GetTimeStep();
+    m.Update();
+    EXPECT_GT(m.GetCurrentTime(), t);
+    EXPECT_LE(m.GetCurrentTime(), t + dt * (1.0 + 1e-12)); // the schedule's events may shorten it
+  }
+}
+
+TEST(BmiSchedule, ASteadyPhaseEndsWhenTheDuneIsSteady) {
+  BmiDunes m = initialized(scheduled("[[flow.phase]]\ndirection = 1\nsteady = true\n"
+                                     "max_duration = 400.0\n"));
+  EXPECT_EQ(m.GetEndTime(), 400.0); // the guard bounds it until it ends
+  m.UpdateUntil(400.0);
+  const BmiDiagnostics d = m.Diagnostics();
+  EXPECT_TRUE(d.finished);
+  EXPECT_TRUE(d.steady);
+  EXPECT_LT(m.GetCurrentTime(), 400.0);
+  EXPECT_EQ(m.GetEndTime(), m.GetCurrentTime());
+}
+
+TEST(BmiSchedule, DiagnosticsAreThoseOfTheRunsLastSample) {
+  BmiDunes m = initialized(scheduled());
+  m.UpdateUntil(1.0);
+  const BmiDiagnostics d = m.Diagnostics();
+  EXPECT_TRUE(d.found);
+  EXPECT_EQ(d.phase, 1u);
+  EXPECT_EQ(d.phases, 3u);
+  EXPECT_LE(d.time, 1.0);
+  EXPECT_GT(d.time, 0.9);
+  EXPECT_GT(d.crest_height, 0.0);
+  EXPECT_GT(d.dune_length, d.stoss_length);
+  EXPECT_GT(d.stoss_length, 0.0);
+  EXPECT_GT(d.t_c, 0.0);
+  EXPECT_FALSE(d.steady);
+  // Without a schedule, of the bed itself.
+  BmiDunes driven = initialized();
+  const BmiDiagnostics now = driven.Diagnostics();
+  EXPECT_EQ(now.phase, 0u);
+  EXPECT_NEAR(now.crest_height, 0.02, 0.002); // the heap's height (initial.height)
+  EXPECT_GT(now.t_c, 0.0);
+}
+
+TEST(BmiSchedule, WritesTheOutputThatDunesRunWrites) {
+  const auto dir = test::scratch_dir("bmi_schedule");
+  const std::string by_bmi = (dir / "bmi.nc").string(), by_run = (dir / "run.nc").string();
+  RunOptions options;
+  options.output_path = by_run;
+  options.overwrite = true;
+  options.progress = false;
+  run_scene(scheduled(), options);
+  BmiDunes m;
+  m.InitializeScene(scheduled(), {by_bmi, true});
+  m.UpdateUntil(2.5);
+  m.UpdateUntil(5.0);
+  m.Finalize();
+  EXPECT_EQ(test::read_all(by_bmi, "h"), test::read_all(by_run, "h"));
+  EXPECT_EQ(test::read_all(by_bmi, "phase"), test::read_all(by_run, "phase"));
+  // A scene without a schedule has no phases to record.
+  EXPECT_THROW(m.InitializeScene(scene(), {by_bmi, true}), SceneError);
 }
 
 TEST(BmiInfo, VariablesAreTheFieldTablesWithTheirUnits) {

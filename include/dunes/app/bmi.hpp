@@ -23,15 +23,59 @@
 // change through it (keeping it finite and above the non-erodible floor: SetValue checks this,
 // a write through the pointer does not, and the fields follow only at the next update), and the
 // output fields, which are recomputed and meant to be read. The scalar flow inputs have no
-// pointer: the model checks them when they are set.
+// pointer: the model checks them when they are set. A bed written through the pointer is checked
+// at the next update, which refuses it (std::invalid_argument) before it steps.
+//
+// A scene with a [[flow.phase]] schedule follows it, through the run that `dunes run` wires
+// (run.hpp, SceneRun): its phases, their flows and ends (steady phases included), with the
+// diagnostics and, if asked, the output file of `dunes run`. The schedule sets the flow, so the
+// flow inputs cannot be set; UpdateUntil(t) stops at the schedule's end if that comes first, and
+// an update after the end is refused (std::logic_error). Update() takes one step, which the
+// schedule's events (records, diagnostics samples, phase ends) may shorten.
+#include <cstddef>
+#include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
+
+#include <stdexcept>
 
 #include "dunes/app/bmi_interface.hpp"
 #include "dunes/io/scene.hpp"
 
 namespace dunes {
+
+// The dune diagnostics of the model's bed (diagnostics/tracker.hpp), in SI units. With a
+// schedule they are those of the run's last diagnostics sample (`time`); without one, of the
+// current bed, facing the last moving flow.
+struct BmiDiagnostics {
+  double time = 0.0;           // s, of the sample
+  std::size_t phase = 0;       // the current phase, from 1 (0: no schedule)
+  std::size_t phases = 0;      // the schedule's phases (0: none)
+  double phase_start = 0.0;    // s
+  bool steady = false;         // the current phase has reached its plateau (never without one)
+  bool finished = false;       // the schedule has ended
+  bool found = false;          // a dune stands above diagnostics.edge_diameters
+  double crest_height = 0.0;   // Z (m)
+  double dune_length = 0.0;    // L (m)
+  double stoss_length = 0.0;   // L_stoss (m)
+  double crest_position = 0.0; // m (unwrapped on a ring with a schedule)
+  double t_c = 0.0;            // s, from the current length and flow (physics.md §8.1)
+};
+
+// Where a model with a schedule writes its run (the output of `dunes run`): empty, nowhere.
+struct BmiOutput {
+  std::string path;
+  bool overwrite = false;
+};
+
+// UpdateUntil was ended by the interrupt check (SetInterruptCheck): the model is at its last
+// whole step.
+class BmiInterrupted : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
 
 class BmiDunes final : public BmiInterface {
 public:
@@ -40,11 +84,12 @@ public:
   BmiDunes(BmiDunes&&) noexcept;
   BmiDunes& operator=(BmiDunes&&) noexcept;
 
-  // A scene file (TOML). Its flow is the initial flow; a scene with a [[flow.phase]] schedule is
-  // refused (SceneError), since the driver sets the flow.
+  // A scene file (TOML). Without a [[flow.phase]] schedule its flow is the initial flow, which
+  // the driver sets between updates; with one, the model follows the schedule.
   void Initialize(std::string config_file) override;
-  // The same from a parsed scene (a text, overrides).
-  void InitializeScene(const Scene& scene);
+  // The same from a parsed scene (a text, overrides); a scene with a schedule may write its run
+  // to `output` (a scene without one is refused then: SceneError).
+  void InitializeScene(const Scene& scene, const BmiOutput& output = {});
   void Update() override;
   void UpdateUntil(double time) override;
   void Finalize() override;
@@ -92,6 +137,13 @@ public:
   void GetGridFaceEdges(const int grid, int* face_edges) override;
   void GetGridFaceNodes(const int grid, int* face_nodes) override;
   void GetGridNodesPerFace(const int grid, int* nodes_per_face) override;
+
+  // Beyond the BMI: the dune diagnostics, the non-erodible floor (m, on grid 0), and a check
+  // that UpdateUntil calls between steps, at most every `wall_seconds` s of wall-clock time; when
+  // it returns true, UpdateUntil ends at the last whole step and throws BmiInterrupted.
+  BmiDiagnostics Diagnostics();
+  std::span<const double> Floor();
+  void SetInterruptCheck(std::function<bool()> interrupted, double wall_seconds);
 
 private:
   struct Running; // the scene, model and simulation between Initialize and Finalize

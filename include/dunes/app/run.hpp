@@ -5,6 +5,7 @@
 #include <csignal>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,8 @@
 #include "dunes/simulation/simulation.hpp"
 
 namespace dunes {
+
+class DiagnosticsSampler;
 
 struct RunOptions {
   std::string output_path;  // empty: the scene's output.file
@@ -32,6 +35,10 @@ struct RunOptions {
   // Called after every step, before the run's own checks (tests break the state with it).
   std::function<void(Simulation&)> after_step = {};
   std::string progress_label = {}; // put before each progress line (may be empty)
+  // false: no output file, records or phase book (a coupler's model without one, bmi.hpp)
+  bool write_output = true;
+  // false: no checkpoints, not even at a stop (a coupler's model, which has no --restart)
+  bool checkpoints = true;
 };
 
 struct RunSummary {
@@ -57,6 +64,30 @@ InitialBed initial_bed(const Scene& scene);
 // The step control and guards of a scene's [time] section, and the frame (grid.follow_dune)
 // that keeps the initial bed's sand centroid.
 SimulationSettings simulation_settings(const SceneParams& p, const InitialBed& bed);
+
+// One run of a scene wired as `dunes run` wires it: the model, the simulation with the scene's
+// schedule, the diagnostics and (options.write_output) the output's records and phase book, the
+// checkpoints (options.checkpoints) and the progress lines (options.progress). run_scene runs
+// it to its end; a coupler (bmi.hpp) steps its simulation with Simulation::pause_at.
+class SceneRun {
+public:
+  SceneRun(const Scene& scene, const RunOptions& options);
+  ~SceneRun();
+  SceneRun(const SceneRun&) = delete; // the attached callbacks hold its parts
+  SceneRun& operator=(const SceneRun&) = delete;
+
+  Simulation& simulation();
+  DiagnosticsSampler& diagnostics();
+  // Simulation::run(); the output is closed whole if it throws.
+  void run();
+  // Closes the output (once) and sums the run up; the phases are those the output's phase book
+  // kept (none without an output).
+  RunSummary finish();
+
+private:
+  struct Parts;
+  std::unique_ptr<Parts> parts_;
+};
 
 RunSummary run_scene(const Scene& scene, const RunOptions& options);
 

@@ -97,6 +97,12 @@ public:
   void run();                // the schedule
   void run(double duration); // one phase with the model's current flow
   void request_stop() { stop_requested_ = true; }
+  // For a coupler that steps the schedule (bmi.hpp): run() pauses before the first step at or
+  // after `time` (s; the step before lands on it) or as soon as `pause` returns true between
+  // steps (after a number of steps, on an interrupt), without ending the phase; the next run()
+  // continues where it paused. paused() says whether the last run() paused.
+  void pause_at(double time, std::function<bool(const Simulation&)> pause = {});
+  bool paused() const { return paused_; }
   // One step with the model's current flow towards the time `target` (s): at most target - t
   // long and landed exactly on `target` when it gets there, with the guards of run() (step
   // collapse, finite state, time.max_steps) and the every_step callbacks. run() takes its steps
@@ -159,8 +165,11 @@ private:
   bool ended_early_ = false;
   std::chrono::steady_clock::time_point start_;
   bool stop_requested_ = false;
-  bool resume_ = false; // loaded: run() continues the loaded phase
-  State good_;          // the state the current step began from (the last good one)
+  bool resume_ = false; // loaded or paused: run() continues the phase
+  double pause_time_ = std::numeric_limits<double>::infinity();
+  std::function<bool(const Simulation&)> pause_;
+  bool paused_ = false;
+  State good_; // the state the current step began from (the last good one)
   StepReport good_step_;
   struct Checkpoints {
     double interval = 0.0, wall_seconds = 0.0;
