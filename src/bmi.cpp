@@ -52,7 +52,7 @@ std::string number(double v) {
 // The field a variable name stands for.
 const FieldInfo& variable(std::string_view name) {
   for (const auto& f : output_fields())
-    if (is_variable(f) && f.csdms_name == name)
+    if (is_variable(f) && (f.csdms_name == name || is_other_name(f, name, true)))
       return f;
   throw std::invalid_argument("dunes BMI: no variable named '" + std::string(name) +
                               "'; the variables are " + listed(names_of(is_variable)));
@@ -138,6 +138,8 @@ struct BmiDunes::Running {
   Simulation& sim;
   DiagnosticsSampler& dune;
   bool finished = false;     // the schedule has ended
+  bool ended = false;        // EndRun: its output is complete
+  std::vector<double> left;  // the bed as the last update or set left it
   double next_step = 0.0;    // s, the length of the next Update
   std::vector<double> slope; // degree, of the current bed
   std::function<bool()> interrupted;
@@ -161,6 +163,7 @@ struct BmiDunes::Running {
     }
     RunOptions options;
     options.output_path = output.path;
+    options.output_name = "output";
     options.overwrite = output.overwrite;
     options.command_line = "dunes BMI: " + s.source;
     options.progress = false;
@@ -178,11 +181,12 @@ struct BmiDunes::Running {
     return o;
   }
 
-  // Refuses to step a bed that a write through GetValuePtr left non-finite or below the floor.
+  // Refuses to step a bed that a write through GetValuePtr left non-finite or below the floor
+  // (in the cells written: the model's own bed may lie below it by round-off).
   void check_bed() const {
     const std::vector<double>& h = sim.state().h;
     for (std::size_t i = 0; i < h.size(); ++i)
-      if (!std::isfinite(h[i]) || h[i] < model.floor()[i])
+      if (h[i] != left[i] && !(std::isfinite(h[i]) && h[i] >= model.floor()[i]))
         throw std::invalid_argument(
             "dunes BMI: the bed (" + std::string(field_info("h").csdms_name) + ") holds " +
             number(h[i]) + " m at cell " + std::to_string(i) +
@@ -237,6 +241,7 @@ struct BmiDunes::Running {
   // the step from the bed's fluxes, which leaves the model's fields at them.
   void refresh() {
     next_step = sim.next_step();
+    left = bed();
     const Grid1D& grid = model.grid();
     for (std::size_t j = 0; j < model.slices(); ++j)
       slope_angles(std::span(bed()).subspan(j * grid.nx, grid.nx), grid.dx, grid.periodic(),
@@ -407,17 +412,23 @@ void BmiDunes::UpdateUntil(double time) {
                          number(r.sim.state().time) + " s, after a whole step");
 }
 
-void BmiDunes::Finalize() {
-  if (run_ && run_->scheduled) {
-    std::unique_ptr<Running> r = std::move(run_);
-    // Ended as `dunes run` ends at a stop: the current phase's final record and summary.
-    if (!r->finished) {
-      r->sim.pause_at(std::numeric_limits<double>::infinity());
-      r->sim.request_stop();
-      r->scheduled->run();
-    }
-    r->scheduled->finish();
+void BmiDunes::EndRun() {
+  if (!run_ || !run_->scheduled || run_->ended)
+    return;
+  Running& r = *run_;
+  r.ended = true;
+  // Ended as `dunes run` ends at a stop: the current phase's final record and summary.
+  if (!r.finished) {
+    r.finished = true;
+    r.sim.pause_at(std::numeric_limits<double>::infinity());
+    r.sim.request_stop();
+    r.scheduled->run();
   }
+  r.scheduled->finish();
+}
+
+void BmiDunes::Finalize() {
+  EndRun();
   run_.reset();
 }
 

@@ -1,5 +1,6 @@
 #include "dunes/app/fields.hpp"
 
+#include <algorithm>
 #include <array>
 #include <stdexcept>
 #include <string>
@@ -10,7 +11,7 @@ namespace {
 constexpr std::array fields{
     FieldInfo{"h", "m", "bed elevation above the datum of the non-erodible floor",
               FieldLocation::cell, "", "bed_surface__elevation", BmiRole::input_output, "",
-              "bed_elevation"},
+              "bed_elevation", "topographic__elevation"},
     FieldInfo{"h_flow", "m", "surface seen by the flow: bed or separation-bubble envelope",
               FieldLocation::cell, "", "flow_bottom_surface__elevation", BmiRole::output, "",
               "flow_surface_elevation"},
@@ -24,9 +25,10 @@ constexpr std::array fields{
     FieldInfo{"flow_direction", "1", "flow direction sign s_f (+1 along +x, -1, 0 stopped)",
               FieldLocation::series, "", "bed_surface_flow__x_direction_sign",
               BmiRole::input_output, "flow.direction", "direction"},
+    // A speed: the magnitude, whose sign is flow_direction (CSDMS: a velocity is a vector).
     FieldInfo{"u_star", "m s-1", "undisturbed shear velocity", FieldLocation::series, "",
-              "bed_surface_flow__shear_velocity", BmiRole::input_output, "flow.u_star",
-              "shear_velocity"},
+              "bed_surface_flow__shear_speed", BmiRole::input_output, "flow.u_star", "shear_speed",
+              "bed_surface_flow__shear_velocity shear_velocity"},
     FieldInfo{"sand_volume", "m2", "sand volume above the floor per unit width (bulk)",
               FieldLocation::series},
     FieldInfo{"sand_in", "m2", "cumulative sand volume per unit width entered (bulk)",
@@ -43,7 +45,8 @@ constexpr std::array fields{
               "evaluations of the sand flux (right-hand sides) taken, rejected steps included",
               FieldLocation::series},
     FieldInfo{"slope_angle", "degree", "bed slope angle, positive rising along +x",
-              FieldLocation::cell},
+              FieldLocation::cell, "", "bed_surface__slope_angle", BmiRole::output, "",
+              "bed_slope_angle"},
     FieldInfo{"phase", "1", "index of the flow phase the record belongs to (from 1)",
               FieldLocation::series},
     FieldInfo{"t_c", "s",
@@ -116,11 +119,28 @@ const FieldInfo& field_info(std::string_view name) {
   throw std::out_of_range("no output field named '" + std::string(name) + "'");
 }
 
+std::vector<std::string_view> other_names_of(const FieldInfo& f) {
+  std::vector<std::string_view> names;
+  for (std::string_view rest = f.other_names; !rest.empty();) {
+    const std::size_t space = rest.find(' ');
+    names.push_back(rest.substr(0, space));
+    rest = space == std::string_view::npos ? std::string_view() : rest.substr(space + 1);
+  }
+  return names;
+}
+
+bool is_other_name(const FieldInfo& f, std::string_view name, bool csdms_only) {
+  if (name.empty() || (csdms_only && name.find("__") == std::string_view::npos))
+    return false;
+  const auto names = other_names_of(f);
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
 const FieldInfo* find_field(std::string_view name) {
   if (name.empty())
     return nullptr;
   for (const auto& f : fields)
-    if (f.name == name || f.csdms_name == name || f.alias == name)
+    if (f.name == name || f.csdms_name == name || f.alias == name || is_other_name(f, name))
       return &f;
   return nullptr;
 }

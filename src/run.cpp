@@ -168,10 +168,11 @@ SceneRun::SceneRun(const Scene& scene_in, const RunOptions& options_in)
   if (options.write_output) {
     summary.output_path = options.output_path.empty() ? p.output.file : options.output_path;
     checkpoint = checkpoint_path(p, summary.output_path);
-    check_run_files(
-        scene, {summary.output_path, options.output_path.empty() ? "output.file" : "-o", checkpoint,
-                p.output.checkpoint_file.empty() ? "checkpoint" : "output.checkpoint_file",
-                options.restart, options.overwrite || !options.restart.empty()});
+    check_run_files(scene,
+                    {summary.output_path,
+                     options.output_path.empty() ? "output.file" : options.output_name, checkpoint,
+                     p.output.checkpoint_file.empty() ? "checkpoint" : "output.checkpoint_file",
+                     options.restart, options.overwrite || !options.restart.empty()});
     restart = restart_of(scene, options, checkpoint, run_id);
     r.output = std::make_unique<OutputWriter>(
         summary.output_path, grid, bed.floor, scene,

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -26,7 +27,7 @@ const std::string bed = "bed_surface__elevation";
 const std::string stress = "bed_surface_flow__shear_stress";
 const std::string flux = "bed_sand__bulk_volume_flux_per_unit_width";
 const std::string surface = "flow_bottom_surface__elevation";
-const std::string u_star = "bed_surface_flow__shear_velocity";
+const std::string u_star = "bed_surface_flow__shear_speed";
 const std::string direction = "bed_surface_flow__x_direction_sign";
 
 // An off-centre heap on a short ring (water defaults), so that its mirror image differs.
@@ -553,6 +554,34 @@ TEST(BmiTwoInstances, EachKeepsItsOwnState) {
   std::vector<BmiDunes> moved;
   moved.push_back(std::move(slow)); // a model moves with its state
   EXPECT_EQ(moved[0].GetCurrentTime(), 3.0);
+}
+
+TEST(BmiNames, OtherCsdmsNamesReachTheSameVariableAndAreNotListed) {
+  BmiDunes m = initialized();
+  EXPECT_EQ(m.GetValuePtr("topographic__elevation"), m.GetValuePtr(bed)); // Landlab's name
+  double slow = 0.04;
+  m.SetValue("bed_surface_flow__shear_velocity", &slow); // the earlier name of the speed
+  EXPECT_EQ(values(m, u_star), std::vector<double>{0.04});
+  EXPECT_EQ(m.GetVarUnits("bed_surface_flow__shear_velocity"), "m s-1");
+  const auto names = m.GetOutputVarNames();
+  EXPECT_EQ(std::count(names.begin(), names.end(), "topographic__elevation"), 0);
+  EXPECT_EQ(std::count(names.begin(), names.end(), "bed_surface_flow__shear_velocity"), 0);
+  EXPECT_EQ(std::count(names.begin(), names.end(), u_star), 1);
+  EXPECT_THROW(m.GetVarUnits("shear_velocity"), std::invalid_argument); // not a CSDMS name
+}
+
+TEST(BmiValues, TheSlopeAngleIsThatOfTheCurrentBed) {
+  BmiDunes m = initialized();
+  auto* h = static_cast<double*>(m.GetValuePtr(bed));
+  std::vector<double> ramp(64);
+  for (std::size_t i = 0; i < 64; ++i)
+    ramp[i] = 0.01 + 0.001 * static_cast<double>(std::min<std::size_t>(i, 20));
+  m.SetValue(bed, ramp.data());
+  EXPECT_EQ(h[30], ramp[30]);
+  const std::vector<double> slope = values(m, "bed_surface__slope_angle");
+  const double dx = 0.4 / 64.0;
+  EXPECT_NEAR(slope[10], std::atan(0.001 / dx) * 180.0 / std::numbers::pi, 1e-9); // degree
+  EXPECT_NEAR(slope[40], 0.0, 1e-12);
 }
 
 TEST(BmiUnknownNames, AreRefusedWithTheValidOnes) {

@@ -3,14 +3,25 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "dunes/app/fields.hpp"
 
 using namespace dunes;
 
+namespace {
+// Every name of a field: its netCDF name, CSDMS name, alias and other names.
+std::vector<std::string_view> names_of(const FieldInfo& f) {
+  std::vector<std::string_view> names{f.name, f.csdms_name, f.alias};
+  for (std::string_view other : other_names_of(f))
+    names.push_back(other);
+  return names;
+}
+} // namespace
+
 TEST(Fields, EveryNameFindsItsField) {
   for (const auto& f : output_fields())
-    for (std::string_view name : {f.name, f.csdms_name, f.alias})
+    for (std::string_view name : names_of(f))
       if (!name.empty()) {
         ASSERT_NE(find_field(name), nullptr) << name;
         EXPECT_EQ(find_field(name)->name, f.name) << name;
@@ -19,10 +30,25 @@ TEST(Fields, EveryNameFindsItsField) {
   EXPECT_EQ(find_field("tau")->alias, "shear_stress");
 }
 
+TEST(Fields, OtherNamesFindTheirFieldAndOnlyCsdmsFormsCountForTheBmi) {
+  // Landlab's name of the bed, and the earlier names of the shear speed (a magnitude: CSDMS's
+  // velocity is a vector).
+  EXPECT_EQ(find_field("topographic__elevation")->name, "h");
+  EXPECT_EQ(find_field("bed_surface_flow__shear_velocity")->name, "u_star");
+  EXPECT_EQ(find_field("shear_velocity")->name, "u_star");
+  EXPECT_EQ(field_info("u_star").csdms_name, "bed_surface_flow__shear_speed");
+  EXPECT_TRUE(is_other_name(field_info("u_star"), "bed_surface_flow__shear_velocity", true));
+  EXPECT_FALSE(is_other_name(field_info("u_star"), "shear_velocity", true));
+  EXPECT_FALSE(is_other_name(field_info("u_star"), "shear", false)); // whole names only
+  EXPECT_FALSE(is_other_name(field_info("u_star"), "", false));
+  EXPECT_EQ(other_names_of(field_info("u_star")),
+            (std::vector<std::string_view>{"bed_surface_flow__shear_velocity", "shear_velocity"}));
+}
+
 TEST(Fields, NamesAreUnambiguous) {
   std::map<std::string_view, std::string_view> owner;
   for (const auto& f : output_fields())
-    for (std::string_view name : {f.name, f.csdms_name, f.alias})
+    for (std::string_view name : names_of(f))
       if (!name.empty()) {
         EXPECT_EQ(owner.emplace(name, f.name).first->second, f.name) << name;
       }

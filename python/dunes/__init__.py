@@ -2,9 +2,11 @@
 
     import dunes
     m = dunes.Model("scene.toml")          # a scene without [[flow.phase]]: Python sets the flow
-    m.update_until(60.0)                   # s
+    m.update_until(60.0)                   # s (Ctrl-C interrupts it at a whole step)
     h = m.get_value("bed_elevation")       # NumPy view of the bed (m), no copy
     m.set_value("u_star", 0.08)            # m/s; "flow_direction": +1, -1 or 0
+    m.diagnostics["crest_height"]          # Z (m), L, L_stoss, crest, t_c, phase, steady
+    r = dunes.Model("configs/flume/case_c.toml", output="c.nc")  # follows its schedule
     ds = dunes.open_run("out.nc")          # the xarray Dataset of a `dunes run` output
 
 ``dunes.Bmi`` is the Basic Model Interface 2.0 itself (CSDMS names, NumPy buffers).

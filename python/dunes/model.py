@@ -5,7 +5,7 @@ Variables may be named by their CSDMS Standard Name (the BMI's), their netCDF na
 field table of the C++ code (``include/dunes/app/fields.hpp``), through ``dunes.find_field``.
 """
 
-import tomllib
+import os
 
 import numpy as np
 
@@ -39,33 +39,45 @@ def _override(key, value):
 
 
 class Model:
-    """A scene (TOML file without [[flow.phase]]) as a model stepped from Python.
+    """A scene (TOML file) as a model stepped from Python.
+
+    Without a ``[[flow.phase]]`` schedule the driver sets the flow (``u_star``,
+    ``flow_direction``); with one the model follows it as ``dunes run`` does (phases, their flows
+    and ends, steady phases included) and, given ``output``, writes the run's netCDF file there
+    (``overwrite`` replaces an existing one; the file is complete after ``finalize()``).
 
     ``set`` overrides scene parameters as ``{"section.key": value}``. Arrays come back without
     copies: ``get_value`` of a field is a NumPy view of the model's own storage, shaped ``(nx,)``
     (or ``(nx + 1,)`` on the faces) for a profile and ``(ny, nx)`` for a sliced bed; it follows
     the model as it steps. Output fields are read-only views; the bed is writable, but
     ``set_value`` is the checked way to change it (a write through the view is seen by the
-    fields only at the next update).
+    fields only at the next update, which refuses a bed below the floor with a ValueError).
+
+    Updates release the GIL (other threads run meanwhile) and look for signals every 0.05 s:
+    Ctrl-C raises KeyboardInterrupt with the model at its last whole step.
     """
 
-    def __init__(self, scene, set=None):
+    def __init__(self, scene, set=None, output=None, overwrite=False):
         self.bmi = _dunes.Bmi()
         overrides = [_override(k, v) for k, v in (set or {}).items()]
-        self.bmi.initialize(str(scene), overrides)
+        output = "" if output is None else os.fspath(output)
+        self.bmi.initialize(str(scene), overrides, output, bool(overwrite))
         self.scene = str(scene)
-        self.parameters = {k: tomllib.loads("v = " + v)["v"] for k, v in self.bmi.parameters()}
+        self.output = output or None
+        self.parameters = self.bmi.parameters()
 
     # Control and time.
     def update(self):
-        """One stable step of the model's own length (``time_step`` s)."""
+        """One step: of the model's own length (``time_step`` s), or with a schedule at most so
+        long (its records, diagnostics samples and phase ends may shorten it)."""
         self.bmi.update()
 
     def update_until(self, time):
-        """Steps to ``time`` (s) exactly."""
+        """Steps to ``time`` (s) exactly; with a schedule, to its end if that comes first."""
         self.bmi.update_until(float(time))
 
     def finalize(self):
+        """Ends the model; with an output, its last record is written and the file closed."""
         self.bmi.finalize()
 
     def __enter__(self):
@@ -81,8 +93,29 @@ class Model:
 
     @property
     def end_time(self):
-        """The scene's time.duration (s)."""
+        """The scene's time.duration (s); with a schedule its latest end (steady phases at their
+        guards; infinite with a duration_tc phase), and its end once it has ended."""
         return self.bmi.get_end_time()
+
+    @property
+    def finished(self):
+        """Whether the schedule has ended (never without one)."""
+        return self.bmi.diagnostics()["finished"]
+
+    @property
+    def diagnostics(self):
+        """The dune now, as a dict in SI units: ``crest_height`` (Z, m), ``dune_length`` (L, m),
+        ``stoss_length`` (L_stoss, m), ``crest_position`` (m), ``t_c`` (s, physics.md §8.1, from
+        the current length), ``found`` (a dune stands out), and for a schedule ``phase`` (from 1;
+        0 without one), ``phases``, ``phase_start`` (s), ``steady`` (the phase has reached its
+        plateau), ``finished``; ``time`` (s) is that of the measurement: with a schedule, the
+        run's last diagnostics sample."""
+        return self.bmi.diagnostics()
+
+    @property
+    def h_floor(self):
+        """The non-erodible floor (m), a read-only view shaped as the bed."""
+        return self.bmi.floor().reshape(self._shape(self.bmi_name("h")))
 
     @property
     def time_step(self):

@@ -6,13 +6,17 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <memory>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "dunes/app/bmi.hpp"
@@ -39,29 +43,103 @@ py::dict field_dict(const dunes::FieldInfo& f) {
   d["bmi"] = std::string(dunes::to_string(f.bmi));
   d["parameter"] = std::string(f.parameter);
   d["alias"] = std::string(f.alias);
+  py::list other;
+  for (std::string_view name : dunes::other_names_of(f))
+    other.append(std::string(name));
+  d["other_names"] = other;
   return d;
 }
+
+// How often (s of wall-clock time) a running update looks for signals (Ctrl-C) with the GIL.
+constexpr double signal_check_every = 0.05;
 
 // The BMI of one model for Python. Arrays from get_value_ptr share the ownership of the model
 // whose storage they view, so a view never dangles: after finalize() or a new initialize() it
 // keeps the last values of the model it came from.
 class PyBmi {
 public:
-  void initialize(const std::string& config_file, const std::vector<std::string>& overrides) {
+  void initialize(const std::string& config_file, const std::vector<std::string>& overrides,
+                  const std::string& output, bool overwrite) {
     const dunes::Scene scene = dunes::load_scene(config_file, overrides);
     auto fresh = std::make_shared<BmiDunes>();
-    fresh->InitializeScene(scene);
+    fresh->InitializeScene(scene, {output, overwrite});
     model_ = std::move(fresh);
-    parameters_ = scene.effective();
+    parameters_ = scene.effective_values();
   }
   void finalize() {
-    model_ = std::make_shared<BmiDunes>();
+    m(); // not while another thread updates it
+    auto last = std::exchange(model_, std::make_shared<BmiDunes>());
     parameters_.clear();
+    last->EndRun(); // an output's last record, the file closed; the views keep the storage
   }
-  BmiDunes& m() { return *model_; }
+  BmiDunes& m() {
+    if (updating_)
+      throw std::logic_error("dunes: the model is updating in another thread; wait for it");
+    return *model_;
+  }
 
-  // "section.key" -> the value as the scene file writes it, of the initialized scene.
-  const std::vector<std::pair<std::string, std::string>>& parameters() const { return parameters_; }
+  // Steps with the GIL released, so that other Python threads run; between steps it takes the
+  // GIL back every signal_check_every s to look for signals, and a signal whose handler raises
+  // (KeyboardInterrupt for Ctrl-C) ends the update at the last whole step and is raised.
+  template <class Step> void stepping(Step step) {
+    BmiDunes& model = m();
+    model.SetInterruptCheck(
+        [] {
+          py::gil_scoped_acquire gil;
+          return PyErr_CheckSignals() != 0;
+        },
+        signal_check_every);
+    bool interrupted = false;
+    updating_ = true;
+    {
+      py::gil_scoped_release nogil;
+      try {
+        step(model);
+      } catch (const dunes::BmiInterrupted&) {
+        interrupted = true;
+      } catch (...) {
+        updating_ = false;
+        throw;
+      }
+    }
+    updating_ = false;
+    if (interrupted)
+      throw py::error_already_set(); // the handler's exception, set by PyErr_CheckSignals
+  }
+
+  // "section.key" -> the value (bool, int, float or str) of the initialized scene.
+  py::dict parameters() const {
+    py::dict out;
+    for (const auto& [name, value] : parameters_)
+      std::visit([&out, &name](const auto& v) { out[py::str(name)] = py::cast(v); }, value);
+    return out;
+  }
+
+  py::dict diagnostics() {
+    const dunes::BmiDiagnostics d = m().Diagnostics();
+    py::dict out;
+    using Number = std::pair<const char*, double>;
+    for (const auto& [name, value] :
+         {Number{"time", d.time}, Number{"phase_start", d.phase_start},
+          Number{"crest_height", d.crest_height}, Number{"dune_length", d.dune_length},
+          Number{"stoss_length", d.stoss_length}, Number{"crest_position", d.crest_position},
+          Number{"t_c", d.t_c}})
+      out[name] = value;
+    out["phase"] = d.phase;
+    out["phases"] = d.phases;
+    for (const auto& [name, flag] :
+         {std::pair{"steady", d.steady}, {"finished", d.finished}, {"found", d.found}})
+      out[name] = flag;
+    return out;
+  }
+
+  // The non-erodible floor (m), read-only, shaped as the bed.
+  py::array floor() {
+    const std::span<const double> f = m().Floor();
+    int shape[2] = {};
+    m().GetGridShape(0, shape);
+    return view_of(const_cast<double*>(f.data()), shape, false);
+  }
 
   py::dtype dtype_of(const std::string& name) {
     return m().GetVarType(name) == "int" ? py::dtype::of<int>() : py::dtype::of<double>();
@@ -78,19 +156,26 @@ public:
     int shape[2] = {};
     m().GetGridShape(grid, shape);
     const auto inputs = m().GetInputVarNames();
-    const bool input = std::find(inputs.begin(), inputs.end(), name) != inputs.end();
+    const dunes::FieldInfo* f = dunes::find_field(name);
+    const bool input = f && std::find(inputs.begin(), inputs.end(), f->csdms_name) != inputs.end();
+    return view_of(static_cast<double*>(data), shape, input);
+  }
+
+private:
+  // A view of the model's storage that shares the ownership of the model.
+  py::array view_of(double* data, const int shape[2], bool writable) {
     auto* keep = new std::shared_ptr<BmiDunes>(model_);
     py::capsule owner(keep, [](void* p) { delete static_cast<std::shared_ptr<BmiDunes>*>(p); });
-    py::array view(py::dtype::of<double>(), std::vector<py::ssize_t>{shape[0], shape[1]},
-                   static_cast<double*>(data), owner);
-    if (!input)
+    py::array view(py::dtype::of<double>(), std::vector<py::ssize_t>{shape[0], shape[1]}, data,
+                   owner);
+    if (!writable)
       view.attr("setflags")(py::arg("write") = false);
     return view;
   }
 
-private:
   std::shared_ptr<BmiDunes> model_ = std::make_shared<BmiDunes>();
-  std::vector<std::pair<std::string, std::string>> parameters_;
+  std::vector<std::pair<std::string, std::variant<bool, long, double, std::string>>> parameters_;
+  std::atomic<bool> updating_ = false;
 };
 
 constexpr int int_limit = std::numeric_limits<int>::max();
@@ -186,12 +271,17 @@ PYBIND11_MODULE(_dunes, mod) {
       .def(py::init<>())
       // Control.
       .def("initialize", &PyBmi::initialize, py::arg("config_file"),
-           py::arg("overrides") = std::vector<std::string>{},
-           "a scene file (TOML) without [[flow.phase]]; overrides are 'section.key=value'")
-      .def("update", [](PyBmi& b) { b.m().Update(); })
-      .def("update_until", [](PyBmi& b, double t) { b.m().UpdateUntil(t); })
+           py::arg("overrides") = std::vector<std::string>{}, py::arg("output") = std::string(),
+           py::arg("overwrite") = false,
+           "a scene file (TOML); overrides are 'section.key=value'; a scene with a "
+           "[[flow.phase]] schedule follows it, and writes its run to `output` if given")
+      .def("update", [](PyBmi& b) { b.stepping([](BmiDunes& m) { m.Update(); }); })
+      .def("update_until",
+           [](PyBmi& b, double t) { b.stepping([t](BmiDunes& m) { m.UpdateUntil(t); }); })
       .def("finalize", &PyBmi::finalize)
-      .def("parameters", &PyBmi::parameters, "effective scene parameters: (section.key, value)")
+      .def("parameters", &PyBmi::parameters, "effective scene parameters: {section.key: value}")
+      .def("diagnostics", &PyBmi::diagnostics, "the dune diagnostics (SI units)")
+      .def("floor", &PyBmi::floor, "the non-erodible floor (m), a read-only view")
       // Model and variable information.
       .def("get_component_name", [](PyBmi& b) { return b.m().GetComponentName(); })
       .def("get_input_item_count", [](PyBmi& b) { return b.m().GetInputItemCount(); })

@@ -33,16 +33,28 @@ def test_overrides_and_effective_parameters(heap_scene):
     assert m.get_value("u_star") == 0.08
 
 
-def test_a_flow_schedule_is_refused_with_the_reason(tmp_path, heap_scene):
-    scene = tmp_path / "phases.toml"
-    without_duration = heap_scene.read_text().replace("[time]\nduration = 20.0\n", "")
-    scene.write_text(without_duration + "[[flow.phase]]\ndirection = 1\nduration = 5.0\n")
-    with pytest.raises(dunes.SceneError) as err:
-        dunes.Model(scene)
-    message = str(err.value)
-    assert str(scene) in message
-    assert "[[flow.phase]]" in message
-    assert "bed_surface_flow__shear_velocity" in message  # what the driver sets instead
+def test_a_bed_written_through_the_view_below_the_floor_is_refused_at_the_next_update(
+    heap_scene,
+):
+    m = dunes.Model(heap_scene)
+    m.update_until(0.5)
+    h = m.get_value("h")
+    kept = h[7]
+    h[7] = m.h_floor[7] - 1.0
+    for update in (m.update, lambda: m.update_until(1.0)):
+        with pytest.raises(ValueError, match=r"cell 7.*below the non-erodible floor"):
+            update()
+    assert m.time == 0.5  # nothing was stepped
+    h[7] = kept
+    m.update_until(1.0)
+    assert m.time == 1.0 and (m.get_value("h") >= m.h_floor).all()
+
+
+def test_an_override_holding_any_text_reads_back_as_given(heap_scene):
+    # A quote in a text value once made the effective parameters unreadable (TOMLDecodeError).
+    m = dunes.Model(heap_scene, set={"output.file": 'odd"name.nc', "diagnostics.every": 0.25})
+    assert m.parameters["output.file"] == 'odd"name.nc'
+    assert m.parameters["diagnostics.every"] == 0.25
 
 
 def test_bad_scenes_raise_scene_errors(tmp_path, heap_scene):

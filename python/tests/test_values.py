@@ -108,13 +108,13 @@ def test_bmi_getters_and_setters_with_numpy_buffers(heap_scene):
     with pytest.raises(IndexError, match=r"index 64 .* outside \[0, 64\)"):
         b.get_value_at_indices(BED, np.empty(1), [64])
     with pytest.raises(ValueError, match="scalar"):
-        b.get_value_ptr("bed_surface_flow__shear_velocity")
+        b.get_value_ptr("bed_surface_flow__shear_speed")
 
 
 def test_bmi_information_and_grids(heap_scene):
     b = dunes.Model(heap_scene, set={"slices.ny": 2}).bmi
     assert b.get_component_name() == "dunes"
-    assert b.get_input_item_count() == 3 and b.get_output_item_count() == 6
+    assert b.get_input_item_count() == 3 and b.get_output_item_count() == 7
     assert BED in b.get_input_var_names()
     assert b.get_var_units(STRESS) == "Pa" and b.get_var_location(STRESS) == "node"
     assert b.get_var_nbytes(BED) == 2 * 64 * 8

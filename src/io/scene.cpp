@@ -438,19 +438,26 @@ struct Checker {
 
 } // namespace
 
-std::vector<std::pair<std::string, std::string>> Scene::effective() const {
-  std::vector<std::pair<std::string, std::string>> out;
+std::vector<std::pair<std::string, Value>> Scene::effective_values() const {
+  std::vector<std::pair<std::string, Value>> out;
   for (const auto& spec : parameter_table())
     if (!is_phase_key(spec))
-      out.emplace_back(spec.name(), format_value(spec.get(params)));
+      out.emplace_back(spec.name(), spec.get(params));
   for (std::size_t k = 0; k < params.schedule.size(); ++k) {
     SceneParams one; // the phase alone, so the table's accessors see it as the last one
     one.schedule = {params.schedule[k]};
     for (const auto& spec : parameter_table())
       if (is_phase_key(spec))
         out.emplace_back("flow.phase[" + std::to_string(k + 1) + "]." + std::string(spec.key),
-                         format_value(spec.get(one)));
+                         spec.get(one));
   }
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> Scene::effective() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& [name, value] : effective_values())
+    out.emplace_back(name, format_value(value));
   return out;
 }
 

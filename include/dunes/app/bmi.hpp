@@ -144,6 +144,10 @@ public:
   BmiDiagnostics Diagnostics();
   std::span<const double> Floor();
   void SetInterruptCheck(std::function<bool()> interrupted, double wall_seconds);
+  // With a schedule, ends its run as Finalize does (and as `dunes run` ends at a stop: the
+  // current phase's final record and summary, the output closed) but keeps the model's storage
+  // for the views of it; no more updates are taken. Finalize calls it.
+  void EndRun();
 
 private:
   struct Running; // the scene, model and simulation between Initialize and Finalize

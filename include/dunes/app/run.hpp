@@ -39,6 +39,7 @@ struct RunOptions {
   bool write_output = true;
   // false: no checkpoints, not even at a stop (a coupler's model, which has no --restart)
   bool checkpoints = true;
+  std::string output_name = "-o"; // what messages call output_path (the caller's word for it)
 };
 
 struct RunSummary {

@@ -3,6 +3,8 @@
 // Every error names the file, line, key and the allowed values.
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "dunes/base/params.hpp"
@@ -24,6 +26,9 @@ struct Scene {
 
   // "section.key = value" for every parameter, effective values, in table order.
   std::vector<std::pair<std::string, std::string>> effective() const;
+  // The same values, typed (a choice as its name), for a caller that has no use for their text.
+  std::vector<std::pair<std::string, std::variant<bool, long, double, std::string>>>
+  effective_values() const;
 };
 
 // Parses and checks a scene; `overrides` are "section.key=value" strings with the same checks.
