@@ -32,4 +32,11 @@ if(DUNES_BUILD_TESTS)
            COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/reversing_flow.py --nx 64
                    --phases 2 --every-tc 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/example_reversing_flow)
   set_tests_properties(example_reversing_flow PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 120)
+  # pyproject.toml: pip builds the package into a fresh virtual environment (with the system's
+  # site packages), offline, and the installed package runs a tiny model (about a minute with
+  # ccache's cache warm). Label pip_install: `ctest -L pip_install`.
+  add_test(NAME pip_install
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/pip_install/check_pip_install.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/pip_install)
+  set_tests_properties(pip_install PROPERTIES TIMEOUT 300 LABELS pip_install)
 endif()
