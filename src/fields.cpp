@@ -1,5 +1,6 @@
 #include "dunes/app/fields.hpp"
 
+#include <algorithm>
 #include <array>
 #include <stdexcept>
 #include <string>
@@ -15,7 +16,8 @@ constexpr std::array fields{
               .comment = "above the datum of the non-erodible floor h_floor, and never below it",
               .csdms_name = "bed_surface__elevation",
               .bmi = BmiRole::input_output,
-              .alias = "bed_elevation"},
+              .alias = "bed_elevation",
+              .other_names = "topographic__elevation"},
     FieldInfo{.name = "h_flow",
               .units = "m",
               .long_name = "flow surface elevation",
@@ -56,11 +58,13 @@ constexpr std::array fields{
               .units = "m s-1",
               .long_name = "shear velocity",
               .location = FieldLocation::series,
-              .comment = "of the undisturbed flow",
-              .csdms_name = "bed_surface_flow__shear_velocity",
+              .comment = "of the undisturbed flow; a speed, whose sign is flow_direction",
+              // CSDMS: a velocity is a vector, its magnitude a speed.
+              .csdms_name = "bed_surface_flow__shear_speed",
               .bmi = BmiRole::input_output,
               .parameter = "flow.u_star",
-              .alias = "shear_velocity"},
+              .alias = "shear_speed",
+              .other_names = "bed_surface_flow__shear_velocity shear_velocity"},
     FieldInfo{.name = "sand_volume",
               .units = "m2",
               .long_name = "sand volume",
@@ -106,7 +110,10 @@ constexpr std::array fields{
               .units = "degree",
               .long_name = "bed slope angle",
               .location = FieldLocation::cell,
-              .comment = "positive where the bed rises along +x"},
+              .comment = "positive where the bed rises along +x",
+              .csdms_name = "bed_surface__slope_angle",
+              .bmi = BmiRole::output,
+              .alias = "bed_slope_angle"},
     FieldInfo{.name = "phase",
               .units = "1",
               .long_name = "flow phase",
@@ -307,11 +314,28 @@ const FieldInfo& field_info(std::string_view name) {
   throw std::out_of_range("no output field named '" + std::string(name) + "'");
 }
 
+std::vector<std::string_view> other_names_of(const FieldInfo& f) {
+  std::vector<std::string_view> names;
+  for (std::string_view rest = f.other_names; !rest.empty();) {
+    const std::size_t space = rest.find(' ');
+    names.push_back(rest.substr(0, space));
+    rest = space == std::string_view::npos ? std::string_view() : rest.substr(space + 1);
+  }
+  return names;
+}
+
+bool is_other_name(const FieldInfo& f, std::string_view name, bool csdms_only) {
+  if (name.empty() || (csdms_only && name.find("__") == std::string_view::npos))
+    return false;
+  const auto names = other_names_of(f);
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
 const FieldInfo* find_field(std::string_view name) {
   if (name.empty())
     return nullptr;
   for (const auto& f : fields)
-    if (f.name == name || f.csdms_name == name || f.alias == name)
+    if (f.name == name || f.csdms_name == name || f.alias == name || is_other_name(f, name))
       return &f;
   return nullptr;
 }

@@ -438,16 +438,23 @@ struct Checker {
 
 } // namespace
 
-std::vector<std::pair<std::string, std::string>> Scene::effective() const {
-  std::vector<std::pair<std::string, std::string>> out;
+std::vector<std::pair<std::string, Value>> Scene::effective_values() const {
+  std::vector<std::pair<std::string, Value>> out;
   for (const auto& spec : parameter_table())
     if (!is_phase_key(spec))
-      out.emplace_back(spec.name(), format_value(spec.get(params)));
+      out.emplace_back(spec.name(), spec.get(params));
   for (std::size_t k = 0; k < params.schedule.size(); ++k)
     for (const auto& spec : parameter_table())
       if (is_phase_key(spec))
         out.emplace_back("flow.phase[" + std::to_string(k + 1) + "]." + std::string(spec.key),
-                         format_value(phase_value(spec, params, k)));
+                         phase_value(spec, params, k));
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> Scene::effective() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& [name, value] : effective_values())
+    out.emplace_back(name, format_value(value));
   return out;
 }
 
