@@ -203,7 +203,7 @@ void SlicedModel::face_fluxes(std::span<const double> h, double dt, std::span<do
     mirror_slices(fields_.surface);
     closure_->mirror_into_lab_frame();
   }
-  std::copy(qx.begin(), qx.end(), fields_.q.begin());
+  parallel_copy<double>(qx, fields_.q);
   if (!transverse())
     return;
   // §4.3, §7: transverse transport from the slope across the slices; the flux-proportional
@@ -247,7 +247,7 @@ void SlicedModel::limit_fluxes(std::span<const double> h, double dt, std::span<d
     limit_along_flow(h_flow_, dt, qx);
     mirror_slice_faces(qx);
   }
-  std::copy(qx.begin(), qx.end(), fields_.q.begin());
+  parallel_copy<double>(qx, fields_.q);
   if (transverse())
     limit_transverse(h, qx, dt, q.subspan(nxf));
 }

@@ -28,7 +28,6 @@ SceneParams air_defaults() {
   m.avalanche.static_angle_deg = 34.0;
   m.avalanche.dynamic_angle_deg = 33.0;
   p.time.duration = 86400.0;
-  p.time.max_dh_diameters = 40.0;
   p.time.max_dt = 3600.0;
   p.time.absolute_tolerance = 1e-4;
   p.initial.shape = InitialShape::gaussian;

@@ -1,8 +1,10 @@
 #include "dunes/app/run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 #include <optional>
 
 #include "dunes/app/progress.hpp"
@@ -30,13 +32,23 @@ InitialBed initial_bed(const Scene& scene) {
   return bed;
 }
 
+double bed_change_bound(const SceneParams& p) {
+  const auto& g = p.model.grid;
+  const auto& sl = p.model.slices;
+  double cell = g.length / static_cast<double>(g.nx);
+  if (sl.ny > 1)
+    cell = std::min(cell, sl.width / static_cast<double>(sl.ny));
+  const double repose = std::tan(p.model.avalanche.dynamic_angle_deg * std::numbers::pi / 180.0);
+  return p.time.max_dh_repose_fraction * cell * repose;
+}
+
 SimulationSettings simulation_settings(const SceneParams& p, const InitialBed& bed) {
   SimulationSettings s;
   if (p.model.grid.follow_dune)
     s.follow_centre = sand_centroid_x(bed.h, bed.floor, p.model.grid.nx,
                                       p.model.grid.length / static_cast<double>(p.model.grid.nx));
   s.control.cfl = p.time.cfl;
-  s.control.max_dh = p.time.max_dh_diameters * p.model.grains.diameter;
+  s.control.max_dh = bed_change_bound(p);
   s.control.max_dt = p.time.max_dt;
   s.max_steps = p.time.max_steps;
   s.friction_length = p.model.flow.spin_up_time * p.model.flow.u_star; // l = T u* (§2.5)

@@ -122,6 +122,12 @@ TEST(SceneErrors, KeyInTheWrongSectionPointsToTheRightOne) {
   EXPECT_MENTIONS(m, "flow.u_star");
 }
 
+TEST(SceneErrors, AKeyOfAnEarlierVersionNamesTheKeyThatReplacedIt) {
+  const auto m = error_of("[time]\nmax_dh_diameters = 40.0\n");
+  EXPECT_MENTIONS(m, "bad.toml:2:");
+  EXPECT_MENTIONS(m, "'max_dh_diameters' was replaced by 'max_dh_repose_fraction'");
+}
+
 TEST(SceneErrors, UnknownSectionSuggestsTheClosest) {
   const auto m = error_of("[grian]\ndiameter = 1e-3\n");
   EXPECT_MENTIONS(m, "unknown section [grian]");
@@ -156,7 +162,7 @@ TEST(SceneErrors, SubnormalIntervalsWidthsLengthsAndTolerancesAreRefused) {
                           "transport.floor_ramp_diameters",
                           "time.duration",
                           "time.cfl",
-                          "time.max_dh_diameters",
+                          "time.max_dh_repose_fraction",
                           "time.max_dt",
                           "time.relative_tolerance",
                           "time.absolute_tolerance",

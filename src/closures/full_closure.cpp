@@ -86,8 +86,8 @@ void FullClosure::flux_along_stress(std::size_t first, std::size_t rows, double 
 }
 
 void FullClosure::mirror_into_lab_frame() {
-  for (std::size_t j = 0; j < ny_; ++j)
-    mirror_cells(std::span(y_flux_).subspan(j * nx_, nx_));
+  parallel_for(ny_,
+               [this](std::size_t j) { mirror_cells(std::span(y_flux_).subspan(j * nx_, nx_)); });
 }
 
 void FullClosure::add_transverse_flux(std::span<double> qy) const {
@@ -98,10 +98,12 @@ void FullClosure::add_transverse_flux(std::span<double> qy) const {
   auto split = [=](std::size_t below, std::size_t above, std::size_t i) DUNES_INLINED {
     return std::max(y_flux[below * nx + i], 0.0) + std::min(y_flux[above * nx + i], 0.0);
   };
-  vectorised([=]() DUNES_INLINED {
-    for (std::size_t j = 1; j < ny; ++j)
-      for (std::size_t i = 0; i < nx; ++i)
-        qy[j * nx + i] += split(j - 1, j, i);
+  parallel_ranges(ny > 0 ? ny - 1 : 0, [=](std::size_t begin, std::size_t end) {
+    vectorised([=]() DUNES_INLINED {
+      for (std::size_t j = begin + 1; j < end + 1; ++j)
+        for (std::size_t i = 0; i < nx; ++i)
+          qy[j * nx + i] += split(j - 1, j, i);
+    });
   });
   if (periodic_y_)
     for (std::size_t i = 0; i < nx; ++i) {

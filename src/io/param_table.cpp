@@ -314,9 +314,10 @@ std::vector<ParamSpec> build_table() {
     real("time", "cfl", "1", closed(smallest_fraction, 1.0),
          "time step as a fraction of the linear stability limit of SSP-RK3", "§10.4",
          [](SceneParams& p) -> double& { return p.time.cfl; }),
-    real("time", "max_dh_diameters", "1", closed(smallest_fraction, 1e6),
-         "largest bed change in one step, in grain diameters", "§10.4",
-         [](SceneParams& p) -> double& { return p.time.max_dh_diameters; }),
+    real("time", "max_dh_repose_fraction", "1", closed(smallest_fraction, 1e3),
+         "largest bed change in one step, as a fraction of one cell's rise at the dynamic angle "
+         "(the smaller of dx and dy times tan avalanche.dynamic_angle_deg)",
+         "§10.4", [](SceneParams& p) -> double& { return p.time.max_dh_repose_fraction; }),
     real("time", "max_dt", "s", closed(shortest_time, 1e9), "longest time step", "§10.4",
          [](SceneParams& p) -> double& { return p.time.max_dt; }),
     integer("time", "max_steps", "1", closed(1, 1e15),
@@ -609,6 +610,26 @@ bool is_section(std::string_view section) {
     if (p.section == section)
       return true;
   return false;
+}
+
+namespace {
+// Keys of earlier versions and what took their place, for the message that refuses them.
+struct ReplacedKey {
+  std::string_view section, key, message;
+};
+constexpr std::array replaced_keys{
+    ReplacedKey{"time", "max_dh_diameters",
+                "was replaced by 'max_dh_repose_fraction', the bed-change bound as a fraction of "
+                "one cell's rise at the dynamic angle rather than in grain diameters (physics.md "
+                "section 10.4)"},
+};
+} // namespace
+
+std::optional<std::string> replaced_key(std::string_view section, std::string_view key) {
+  for (const auto& r : replaced_keys)
+    if (r.section == section && r.key == key)
+      return std::string(r.message);
+  return std::nullopt;
 }
 
 std::optional<std::string> suggest_key(std::string_view section, std::string_view key) {

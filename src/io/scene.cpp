@@ -125,6 +125,8 @@ const ParamSpec& lookup(const std::string& section, const std::string& key, cons
   require_section(section, w);
   const ParamSpec* spec = find_parameter(section, key);
   if (!spec) {
+    if (const auto replaced = replaced_key(section, key))
+      fail(w, "[" + section + "] key '" + key + "' " + *replaced);
     const auto hint = suggest_key(section, key);
     fail(w, "[" + section + "] unknown key '" + key + "'" +
                 (hint ? "; did you mean '" + *hint + "'?" : ""));

@@ -30,7 +30,7 @@ ShearKernel2D::ShearKernel2D(std::size_t nx, std::size_t ny, double dx, double d
       dky_(2.0 * std::numbers::pi / (static_cast<double>(ny) * dy)), periodic_(periodic_x),
       rows_(n_fft_x_, ny, lines_per_chunk, measure_plans),
       spectrum_y_(fftw_complexes(rows_.chunks() * rows_.rows_per_chunk() * rows_.modes())),
-      columns_(ny, lines_per_chunk, measure_plans) {
+      columns_(ny, lines_per_chunk, measure_plans), row_sums_(ny, 0.0) {
   // FFTW's e^{-ikx} forward sign: the 1/(ny n_fft) normalisation goes into the symbols.
   const double norm = 1.0 / static_cast<double>(ny * n_fft_x_);
   const std::size_t modes_x = rows_.modes();
@@ -67,8 +67,15 @@ void ShearKernel2D::perturbation(std::span<const double> surface, std::span<doub
     throw std::invalid_argument("ShearKernel2D: field size differs from the grid");
   double level = 0.0;
   if (periodic_) {
-    for (double h : surface)
-      level += h;
+    // Row by row on the workers, then the rows' sums in order: the same sum on any number.
+    parallel_for(ny_, [&](std::size_t j) {
+      double sum = 0.0;
+      for (std::size_t i = 0; i < nx_; ++i)
+        sum += surface[j * nx_ + i];
+      row_sums_[j] = sum;
+    });
+    for (double sum : row_sums_)
+      level += sum;
     level /= static_cast<double>(n);
   } else { // the mean of the rows' two ends
     for (std::size_t j = 0; j < ny_; ++j)

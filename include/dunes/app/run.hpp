@@ -65,6 +65,9 @@ InitialBed initial_bed(const Scene& scene);
 // The step control and guards of a scene's [time] section, and the frame (grid.follow_dune)
 // that keeps the initial bed's sand centroid.
 SimulationSettings simulation_settings(const SceneParams& p, const InitialBed& bed);
+// The largest bed change of one step (m): time.max_dh_repose_fraction of one cell's rise at the
+// dynamic angle, min(dx, dy) tan(theta_dyn) (physics.md §10.4).
+double bed_change_bound(const SceneParams& p);
 
 // One run of a scene wired as `dunes run` wires it: the model, the simulation with the scene's
 // schedule, the diagnostics and (options.write_output) the output's records and phase book, the

@@ -17,6 +17,7 @@
 // one; here it costs at most the spin.
 #include <algorithm>
 #include <cstddef>
+#include <span>
 #include <type_traits>
 #include <vector>
 
@@ -67,6 +68,15 @@ template <class Body> void parallel_for(std::size_t count, Body&& body) {
   parallel_ranges(count, [&body](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i)
       body(i);
+  });
+}
+
+// Copies `from` into `to` (as long), in ranges over the workers.
+template <class T> void parallel_copy(std::span<const T> from, std::span<T> to) {
+  parallel_ranges(from.size(), [&](std::size_t begin, std::size_t end) {
+    std::copy(from.begin() + static_cast<std::ptrdiff_t>(begin),
+              from.begin() + static_cast<std::ptrdiff_t>(end),
+              to.begin() + static_cast<std::ptrdiff_t>(begin));
   });
 }
 

@@ -99,10 +99,12 @@ struct AvalancheParams {
 };
 
 struct TimeParams {
-  double duration = 600.0;       // s of simulated time
-  double cfl = 0.8;              // fraction of the linear stability limit of the stepper
-  double max_dh_diameters = 0.5; // cap on the largest height change per step, in d
-  double max_dt = 10.0;          // s
+  double duration = 600.0; // s of simulated time
+  double cfl = 0.8;        // fraction of the linear stability limit of the stepper
+  // Cap on the largest height change per step, as a fraction of one cell's rise at the
+  // dynamic angle, min(dx, dy) tan(theta_dyn) (physics.md §10.4).
+  double max_dh_repose_fraction = 0.25;
+  double max_dt = 10.0; // s
   long max_steps = 100000000;
   Integrator integrator = Integrator::ssp_rk3;
   double relative_tolerance = 1e-4; // of the adaptive integrators

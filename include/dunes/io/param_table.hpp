@@ -58,6 +58,10 @@ struct PhaseKeyName {
 std::optional<PhaseKeyName> phase_key_name(std::string_view name);
 bool is_section(std::string_view section);
 
+// What replaced a key of an earlier version ("was replaced by ..."), or nothing for a key that
+// never was one.
+std::optional<std::string> replaced_key(std::string_view section, std::string_view key);
+
 // The closest known name to a misspelt one (edit distance), or nothing if none is close.
 std::optional<std::string> suggest_key(std::string_view section, std::string_view key);
 std::optional<std::string> suggest_section(std::string_view section);

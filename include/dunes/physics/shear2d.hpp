@@ -59,6 +59,7 @@ private:
     FftwArray<std::complex<double>> x, y;
   };
   PerWorker<ColumnBuffers> column_buffers_;
+  std::vector<double> row_sums_; // of the surface, for its mean level on a ring
 };
 
 } // namespace dunes
