@@ -8,11 +8,13 @@
     m.diagnostics["crest_height"]          # Z (m), L, L_stoss, crest, t_c, phase, steady
     r = dunes.Model("configs/flume/case_c.toml", output="c.nc")  # follows its schedule
     ds = dunes.open_run("out.nc")          # the xarray Dataset of a `dunes run` output
+    dunes.set_threads(2)                   # threads within each step: the same bits, faster
 
 ``dunes.Bmi`` is the Basic Model Interface 2.0 itself (CSDMS names, NumPy buffers).
 """
 
-from ._dunes import Bmi, FileError, NumericalError, SceneError, fields, find_field, version
+from ._dunes import (Bmi, FileError, NumericalError, SceneError, fields, find_field, set_threads,
+                     threads, version)
 from .model import Model, UnknownVariableError, variable_names
 from .output import open_run
 
@@ -26,6 +28,8 @@ __all__ = [
     "fields",
     "find_field",
     "open_run",
+    "set_threads",
+    "threads",
     "variable_names",
     "version",
 ]

@@ -22,6 +22,7 @@
 #include "dunes/app/bmi.hpp"
 #include "dunes/app/fields.hpp"
 #include "dunes/app/version.hpp"
+#include "dunes/base/parallel.hpp"
 #include "dunes/io/netcdf.hpp"
 #include "dunes/io/scene.hpp"
 #include "dunes/simulation/simulation.hpp"
@@ -252,6 +253,20 @@ PYBIND11_MODULE(_dunes, mod) {
   py::register_exception<dunes::nc::Error>(mod, "FileError", PyExc_OSError);
 
   mod.def("version", [] { return std::string(dunes::version_string()); });
+  mod.def(
+      "set_threads",
+      [](int n) {
+        constexpr int most = 256; // as `dunes run --threads`
+        if (n < 1 || n > most)
+          throw py::value_error("set_threads: " + std::to_string(n) +
+                                " threads; give a number in [1, 256]");
+        dunes::set_worker_threads(n);
+      },
+      py::arg("n"),
+      "threads within each model's steps from now on (the same results for any number; "
+      "default 1)");
+  mod.def(
+      "threads", [] { return dunes::worker_threads(); }, "the threads within each model's steps");
   mod.def("fields", [] {
     py::list out;
     for (const auto& f : dunes::output_fields())

@@ -1,5 +1,6 @@
 """Updates release the GIL, so that other threads run meanwhile, and look for signals: Ctrl-C
-(SIGINT) ends a long update_until within a bounded time, at the last whole step."""
+(SIGINT) ends a long update_until within a bounded time, at the last whole step. Threads within
+a model's steps (set_threads) leave its bed the same, bit for bit."""
 
 import os
 import signal
@@ -85,3 +86,25 @@ def test_another_thread_cannot_use_the_model_while_it_updates(make_scene):
     m.update_until(target)
     thread.join()
     assert errors and "updating in another thread" in errors[0]
+
+
+def test_a_model_on_two_threads_steps_to_the_same_bits_as_on_one(make_scene):
+    scene = make_scene("sliced.toml", "[slices]\nny = 8\nwidth = 0.1\n[time]\nduration = 10.0\n")
+    beds = []
+    try:
+        for n in (1, 2):
+            dunes.set_threads(n)
+            assert dunes.threads() == n
+            m = dunes.Model(scene)
+            m.update_until(0.5)
+            beds.append(np.array(m.get_value("bed_elevation")))
+    finally:
+        dunes.set_threads(1)
+    assert beds[0].tobytes() == beds[1].tobytes()
+
+
+@pytest.mark.parametrize("bad", [0, -1, 257])
+def test_a_thread_count_outside_its_range_is_refused(bad):
+    with pytest.raises(ValueError, match="set_threads"):
+        dunes.set_threads(bad)
+    assert dunes.threads() == 1
