@@ -124,6 +124,7 @@ add_library(dunes_app
   src/run_summary.cpp
   src/bmi.cpp
   src/check.cpp
+  src/memory_budget.cpp
   src/reference_docs.cpp
   src/diagnostics/shape.cpp
   src/diagnostics/steady.cpp

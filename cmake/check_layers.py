@@ -33,7 +33,7 @@ FLOORS = [
     ("model", ["model/", "model", "model_along_flow", "initial"]),
     ("simulation", ["simulation/", "integrators/", "simulation", "breakdown"]),
     ("application", ["app/", "io/", "diagnostics/", "observers/", "sweep/", "run", "run_summary",
-                     "bmi", "check", "reference_docs", "progress", "fields", "version"]),
+                     "bmi", "check", "memory_budget", "reference_docs", "progress", "fields", "version"]),
     ("cli", ["cli/"]),
 ]
 NAMES = [name for name, _ in FLOORS]

@@ -37,16 +37,15 @@ template <class Done> void await(const std::atomic<unsigned>& a, Done done) {
 class Pool {
 public:
   explicit Pool(int workers) {
-    for (int k = 1; k < workers; ++k)
-      threads_.emplace_back([this, k] { work(static_cast<std::size_t>(k)); });
+    try {
+      for (int k = 1; k < workers; ++k)
+        threads_.emplace_back([this, k] { work(static_cast<std::size_t>(k)); });
+    } catch (...) { // a thread could not be made (no memory for its stack): the error, not abort
+      end_threads();
+      throw;
+    }
   }
-  ~Pool() {
-    stop_.store(true, std::memory_order_relaxed);
-    generation_.fetch_add(1, std::memory_order_release);
-    generation_.notify_all();
-    for (auto& t : threads_)
-      t.join();
-  }
+  ~Pool() { end_threads(); }
   Pool(const Pool&) = delete;
   Pool& operator=(const Pool&) = delete;
 
@@ -62,6 +61,14 @@ public:
   }
 
 private:
+  void end_threads() {
+    stop_.store(true, std::memory_order_relaxed);
+    generation_.fetch_add(1, std::memory_order_release);
+    generation_.notify_all();
+    for (auto& t : threads_)
+      t.join();
+  }
+
   struct Job {
     std::size_t count = 0, ranges = 0;
     void (*call)(const void*, std::size_t, std::size_t) = nullptr;

@@ -12,8 +12,9 @@ struct CliResult {
   std::string output; // stdout and stderr
 };
 
-inline CliResult run_cli(const std::string& args) {
-  const std::string command = std::string(DUNES_CLI) + " " + args + " 2>&1";
+// Runs a shell command line (its stderr joined to its stdout).
+inline CliResult run_shell(const std::string& command_line) {
+  const std::string command = command_line + " 2>&1";
   CliResult r;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe)
@@ -27,6 +28,10 @@ inline CliResult run_cli(const std::string& args) {
   else if (WIFSIGNALED(raw))
     r.signal = WTERMSIG(raw);
   return r;
+}
+
+inline CliResult run_cli(const std::string& args) {
+  return run_shell(std::string(DUNES_CLI) + " " + args);
 }
 
 } // namespace dunes::test

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string>
 #include <unistd.h>
+#include <utility>
+#include <vector>
 
 #include "cli_runner.hpp"
 #include "netcdf_compare.hpp"
@@ -666,4 +668,100 @@ TEST(Cli, TheGuardsMessageNeedsNoSceneFileAtTheEnd) {
                       out.string() + ".ckpt"),
             std::string::npos)
       << text;
+}
+
+namespace {
+
+// A full 3D bed of 55296 cells (about 110 MB of address space in all) with records and a
+// checkpoint: big enough that limits near the program's own size fail in the model, the
+// transforms' plans or the output.
+const char* wide_bed = "[grid]\nnx = 576\nlength = 0.6\nboundary = \"open\"\n"
+                       "[slices]\nny = 96\nwidth = 0.2\nboundary = \"periodic\"\nshear = \"full\"\n"
+                       "[grains]\ndiameter = 0.2e-3\n[flow]\nu_star = 0.016\n"
+                       "influx_fraction = 0.0\n[initial]\nshape = \"cone\"\nvolume = 4.48e-5\n"
+                       "height = 21.6e-3\ncentre = 0.18\n[time]\nduration = 0.3\n"
+                       "[output]\nevery = 0.1\ncheckpoint_every = 0.15\n";
+
+// The sanitizers reserve terabytes of address space: no run of theirs fits under ulimit -v.
+bool sanitized() {
+#if defined(__SANITIZE_ADDRESS__)
+  return true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  return true;
+#endif
+#endif
+  return false;
+}
+
+dunes::test::CliResult run_under_limit(int megabytes, const std::string& args) {
+  return dunes::test::run_shell("bash -c 'ulimit -v " + std::to_string(megabytes * 1024) +
+                                "; exec " + DUNES_CLI + " " + args + "'");
+}
+
+// The MB a refusal says the run needs (0 if it says none).
+int megabytes_needed(const std::string& text) {
+  const auto at = text.find(" MB needed");
+  if (at == std::string::npos)
+    return 0;
+  const auto start = text.find_last_of('(', at);
+  return std::atoi(text.c_str() + start + 1);
+}
+
+} // namespace
+
+TEST(Cli, AnAddressSpaceLimitGivesAFinishedRunOrAClearRefusalNeverACrash) {
+  if (sanitized())
+    GTEST_SKIP() << "a sanitized build cannot run under ulimit -v";
+  const fs::path scene = write_scene("wide.toml", wide_bed);
+  int finished = 0, refused = 0;
+  for (const auto& [limit, threads] : std::vector<std::pair<int, int>>{
+           {40, 1}, {80, 1}, {100, 1}, {120, 1}, {300, 1}, {90, 2}, {115, 2}, {300, 2}}) {
+    const fs::path out = scratch() / ("wide_" + std::to_string(limit) + ".nc");
+    fs::remove(out);
+    fs::remove(out.string() + ".ckpt");
+    const auto r = run_under_limit(limit, "run " + scene.string() + " -q -o " + out.string() +
+                                              " --threads " + std::to_string(threads));
+    const std::string what =
+        std::to_string(limit) + " MB, " + std::to_string(threads) + " threads: " + r.output;
+    ASSERT_EQ(r.signal, 0) << what;
+    ASSERT_LT(r.status, 128) << what; // a signal, as the shell reports it
+    if (r.status == 127) { // the loader could not map the program's libraries: it never ran
+      EXPECT_NE(r.output.find("error while loading shared libraries"), std::string::npos) << what;
+      EXPECT_FALSE(fs::exists(out)) << what;
+    } else if (r.status == 0) {
+      ++finished;
+      EXPECT_EQ(dunes::test::read_all(out.string(), "time").size(), 4u) << what;
+    } else {
+      ++refused;
+      EXPECT_EQ(r.status, 3) << what;
+      EXPECT_NE(r.output.find("dunes: the run failed: not enough memory for a full 3D run of "
+                              "55296 cells ("),
+                std::string::npos)
+          << what;
+      EXPECT_GT(megabytes_needed(r.output), limit) << what;
+      EXPECT_FALSE(fs::exists(out)) << what; // refused before anything was written
+    }
+  }
+  EXPECT_GT(finished, 0);
+  EXPECT_GT(refused, 0);
+}
+
+TEST(Cli, ARunGivenTheMemoryItsRefusalAskedForFinishes) {
+  if (sanitized())
+    GTEST_SKIP() << "a sanitized build cannot run under ulimit -v";
+  const fs::path scene = write_scene("wide_enough.toml", wide_bed);
+  const fs::path out = scratch() / "wide_enough.nc";
+  for (int threads : {1, 2}) {
+    fs::remove(out);
+    fs::remove(out.string() + ".ckpt");
+    const std::string args = "run " + scene.string() + " -q -o " + out.string() + " --threads " +
+                             std::to_string(threads);
+    const auto refused = run_under_limit(85, args);
+    ASSERT_EQ(refused.status, 3) << refused.output;
+    const int needed = megabytes_needed(refused.output);
+    ASSERT_GT(needed, 85) << refused.output;
+    const auto given = run_under_limit(needed + 1, args);
+    EXPECT_EQ(given.status, 0) << needed << " MB: " << given.output;
+  }
 }

@@ -8,11 +8,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "compare_command.hpp"
 #include "config_command.hpp"
+#include "dunes/app/memory_budget.hpp"
 #include "dunes/app/run.hpp"
 #include "dunes/app/version.hpp"
 #include "dunes/base/parallel.hpp"
@@ -134,15 +137,17 @@ int main(int argc, char** argv) {
 
   if (*config->app)
     return dunes::cli::run_config_command(*config);
-  dunes::set_worker_threads(*compare->app ? compare->threads : threads);
 
   if (*sweep)
     return dunes::cli::run_sweep_command(sweep_options, argc, argv);
   // What the guard's message names, kept from the run (the scene may be gone by then).
   std::string run_output, run_checkpoint;
+  std::optional<dunes::MemoryBudget> budget; // what an allocation that fails is told against
   try {
-    if (*compare->app)
+    if (*compare->app) {
+      dunes::set_worker_threads(compare->threads);
       return dunes::cli::run_compare_command(*compare, joined(argc, argv));
+    }
     const dunes::Scene scene = dunes::load_scene(scene_path, overrides);
     run_output = output_path.empty() ? scene.params.output.file : output_path;
     run_checkpoint = dunes::checkpoint_path(scene.params, run_output);
@@ -155,6 +160,10 @@ int main(int argc, char** argv) {
     }
     if (output_option->count() > 0 && output_path.empty())
       throw dunes::SceneError("-o: the file name is empty");
+    // Before the model, its FFTW plans and the output exist: they do not fail cleanly.
+    budget = dunes::memory_budget(scene.params.model, threads);
+    dunes::require_memory(*budget);
+    dunes::set_worker_threads(threads); // their stacks are in the budget
     std::signal(SIGINT, on_stop_signal);
     std::signal(SIGTERM, on_stop_signal);
     dunes::RunOptions options{output_path, overwrite, joined(argc, argv), !quiet, &stop_signal};
@@ -192,6 +201,16 @@ int main(int argc, char** argv) {
                  "and in the checkpoint %s\n",
                  e.what(), run_output.c_str(), run_checkpoint.c_str());
     return exit_guard;
+  } catch (const dunes::MemoryError& e) {
+    std::fprintf(stderr, "dunes: the run failed: %s\n", e.what());
+    return exit_run_failed;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "dunes: the run failed: %s\n",
+                 budget ? dunes::not_enough_memory(*budget).c_str() : "not enough memory");
+    // As for a full disk: HDF5's exit handlers would close files once more without memory.
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(exit_run_failed);
   } catch (const dunes::NumericalError& e) {
     std::fprintf(stderr, "dunes: the run failed: %s\n", dunes::escaped(e.what()).c_str());
     return exit_run_failed;
