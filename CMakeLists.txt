@@ -137,6 +137,7 @@ add_library(dunes_app
   src/sweep/member.cpp
   src/sweep/index.cpp
   src/sweep/workers.cpp
+  src/sweep/member_files.cpp
 )
 add_dependencies(dunes_app dunes_version)
 # dunes::core, the application library with the model under it, as in the build tree.

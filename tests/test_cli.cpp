@@ -18,6 +18,7 @@
 #include "cli_runner.hpp"
 #include "netcdf_compare.hpp"
 #include "scratch_files.hpp"
+#include "small_disk.hpp"
 
 #include "dunes/app/reference_docs.hpp"
 
@@ -569,19 +570,7 @@ namespace {
 // machine does not let a test mount one.
 std::optional<std::string> on_small_disk(const std::string& name, const std::string& size,
                                          const std::string& commands) {
-  const fs::path dir = scratch() / name;
-  fs::create_directories(dir);
-  const fs::path script = dunes::test::write_file(
-      scratch() / (name + ".sh"), "mount -t tmpfs -o size=" + size + " tmpfs " + dir.string() +
-                                      " || exit 99\n" + commands + "\necho status=$?\n");
-  FILE* pipe = popen(("unshare -rm sh " + script.string() + " 2>&1").c_str(), "r");
-  std::string text;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe))
-    text += buffer;
-  if (pclose(pipe) != 0)
-    return std::nullopt;
-  return text;
+  return dunes::test::on_small_disk(scratch() / name, size, commands);
 }
 
 // The records of an output are whole: times every `every` s and finite beds.

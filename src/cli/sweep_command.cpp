@@ -65,6 +65,8 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& o) {
                                   "run members i with i % N == K only (K/N; for job arrays)");
   auto* member = sweep->add_option("--member", o.member, "run member I only, in this process")
                      ->check(CLI::NonNegativeNumber);
+  sweep->add_option("--worker-of", o.worker_of, "(set by a sweep for its workers)")
+      ->group(""); // hidden: only a sweep starts its workers
   auto* gather = sweep->add_flag("--gather", o.gather,
                                  "write the index from the members' outputs, running nothing");
   shard->excludes(member)->excludes(gather);
@@ -180,13 +182,19 @@ int run_sweep_command(const SweepOptions& o, int argc, char** argv) {
     const auto& stop = install_stop_handlers();
     std::filesystem::create_directories(plan.spec.output_dir); // members and logs go there
     if (o.member >= 0) { // a worker, or one member run by hand
+      if (o.worker_of >= 0 && !sweep::end_with_parent(o.worker_of)) {
+        std::printf("member %ld pending: the sweep that started it has ended\n", o.member);
+        return 128 + SIGTERM;
+      }
       const auto& member = plan.members[static_cast<std::size_t>(o.member)];
       const sweep::Result r = sweep::run_member(plan.spec, member, plan.members.size(), &stop);
       std::printf("member %ld %s%s%s\n", o.member, sweep::status_name(r.status),
                   r.error.empty() ? "" : ": ", r.error.c_str());
-      if (stop)
-        return 128 + int(stop);
-      return r.status == sweep::Status::done ? 0 : exit_run_failed;
+      // Its files are closed: without the library's exit handlers, which flush a file that
+      // failed on a full disk once more and crash (the sweep would see a signal, not the reason).
+      std::fflush(stdout);
+      std::fflush(stderr);
+      std::_Exit(stop ? 128 + int(stop) : r.status == sweep::Status::done ? 0 : exit_run_failed);
     }
     if (!o.gather) {
       const auto todo = still_to_run(plan);
@@ -194,7 +202,9 @@ int run_sweep_command(const SweepOptions& o, int argc, char** argv) {
                   o.file.c_str(), plan.members.size(), plan.selection.size(), todo.size(), o.jobs,
                   o.jobs == 1 ? "" : "s", plan.spec.output_dir.c_str());
       std::fflush(stdout);
+      sweep::tidy_members(plan.spec, plan.members, plan.selection); // what a kill left
       sweep::run_workers(plan.spec, plan.members, todo, o.jobs, self, &stop);
+      sweep::tidy_members(plan.spec, plan.members, plan.selection);
     }
     const bool whole = o.shard.empty();
     const int status = finish_sweep(plan, recorded_results(plan), whole);
@@ -205,6 +215,9 @@ int run_sweep_command(const SweepOptions& o, int argc, char** argv) {
   } catch (const SceneError& e) {
     std::fprintf(stderr, "dunes: error: %s\n", e.what());
     return exit_bad_input;
+  } catch (const nc::WriteError& e) { // a full disk
+    std::fprintf(stderr, "dunes: the sweep failed: %s\n", e.what());
+    return exit_run_failed;
   } catch (const nc::Error& e) {
     std::fprintf(stderr, "dunes: error: %s\n", e.what());
     return exit_bad_input;

@@ -15,8 +15,9 @@ struct SweepOptions {
   std::string output_dir;             // empty: the sweep file's output_dir
   std::vector<std::string> overrides; // --set for every member
   unsigned jobs = 1;
-  std::string shard; // "K/N", 0 <= K < N
-  long member = -1;  // run this member only, in this process
+  std::string shard;   // "K/N", 0 <= K < N
+  long member = -1;    // run this member only, in this process
+  long worker_of = -1; // the sweep process that started this worker (none: run by hand)
   bool gather = false;
 };
 

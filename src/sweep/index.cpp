@@ -74,6 +74,9 @@ void write_csv(const std::string& path, const Spec& spec, const std::vector<Memb
     out << ',' << fs::path(member_path(spec, m, members.size(), ".nc")).filename().string() << ','
         << csv_field(results[m].error) << '\n';
   }
+  out.close();
+  if (!out)
+    throw nc::WriteError(path + ": writing the index failed");
 }
 
 void write_netcdf(const std::string& path, const Spec& spec, const std::vector<Member>& members,
@@ -171,8 +174,22 @@ void write_index(const Spec& spec, const std::vector<Member>& members,
   fs::create_directories(spec.output_dir);
   const fs::path dir(spec.output_dir);
   // Written aside, then renamed: a reader never sees half an index.
-  write_csv((dir / "index.csv.part").string(), spec, members, results);
-  write_netcdf((dir / "index.nc.part").string(), spec, members, results);
+  const fs::path csv = dir / "index.csv.part", netcdf = dir / "index.nc.part";
+  try {
+    write_csv(csv.string(), spec, members, results);
+    write_netcdf(netcdf.string(), spec, members, results);
+  } catch (const nc::Error& e) {
+    std::error_code ignored;
+    fs::remove(csv, ignored);
+    fs::remove(netcdf, ignored);
+    if (!no_space_left(spec.output_dir))
+      throw;
+    // The members' outputs are whole: only the index is missing, and --gather writes it.
+    throw nc::WriteError(spec.output_dir + "/index: no space left on device (the file system of " +
+                         spec.output_dir +
+                         " is full); the members' outputs are kept, and "
+                         "`dunes sweep ... --gather` writes the index once there is room");
+  }
   fs::rename(dir / "index.csv.part", dir / "index.csv");
   fs::rename(dir / "index.nc.part", dir / "index.nc");
 }

@@ -118,10 +118,16 @@ std::string member_path(const Spec& spec, std::size_t index, std::size_t members
 
 void record_failure(const Spec& spec, const Member& member, std::size_t members,
                     const Result& failed) {
-  std::ofstream(member_path(spec, member.index, members, ".failed"))
-      << "error: " << failed.error << "\n"
-      << "overrides: " << joined(member.overrides) << "\n"
-      << "wall_seconds: " << format_value(failed.wall_seconds) << "\n";
+  const std::string path = member_path(spec, member.index, members, ".failed");
+  std::ofstream file(path);
+  file << "error: " << failed.error << "\n"
+       << "overrides: " << joined(member.overrides) << "\n"
+       << "wall_seconds: " << format_value(failed.wall_seconds) << "\n";
+  file.close();
+  if (!file) { // a full disk: no record rather than one without its reason (the log has it)
+    std::error_code ignored;
+    fs::remove(path, ignored);
+  }
 }
 
 Result run_member(const Spec& spec, const Member& member, std::size_t members,
@@ -130,6 +136,10 @@ Result run_member(const Spec& spec, const Member& member, std::size_t members,
   const std::string failure = member_path(spec, member.index, members, ".failed");
   const std::string part = out + ".part";
   fs::create_directories(spec.output_dir);
+  MemberLock lock(spec, member, members, true);
+  if (const Result earlier = recorded(spec, member, members); earlier.status == Status::done)
+    return earlier; // a worker of an earlier sweep finished it meanwhile
+  remove_stale_files(spec, member, members, false);
   fs::remove(failure);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
@@ -155,6 +165,7 @@ Result run_member(const Spec& spec, const Member& member, std::size_t members,
     mark_done(part, member, r);
     fs::rename(part, out);
     fs::remove(checkpoint); // the member is complete: nothing to resume
+    lock.release_and_remove();
   } catch (const std::exception& e) {
     r = Result{};
     r.status = Status::failed;
@@ -168,24 +179,41 @@ Result run_member(const Spec& spec, const Member& member, std::size_t members,
   return r;
 }
 
+namespace {
+
+// The result a complete output records; nc::Error if it cannot be read.
+Result read_result(const std::string& out, const Spec& spec, const Member& member) {
+  nc::File file(out, nc::Mode::read);
+  const std::string made_with = file.text_attribute(nc::global, "sweep_overrides");
+  if (file.text_attribute(nc::global, "sweep_status") != "done")
+    throw SceneError(out + ": not a complete sweep member (no sweep_status = \"done\"); "
+                           "remove it to run the member again");
+  if (made_with != joined(member.overrides))
+    throw SceneError(out + ": made with other parameters (" + made_with + ") than member " +
+                     std::to_string(member.index) + " of " + spec.path + " (" +
+                     joined(member.overrides) + "); sweep into a new output directory");
+  Result r;
+  for (const auto& c : result_columns()) {
+    const std::string name = std::string("sweep_") + c.name;
+    check(nc_get_att_double(file.id(), NC_GLOBAL, name.c_str(), &(r.*c.value)), out, c.name);
+  }
+  r.status = Status::done;
+  return r;
+}
+
+} // namespace
+
 Result recorded(const Spec& spec, const Member& member, std::size_t members) {
   const std::string out = member_path(spec, member.index, members, ".nc");
   Result r;
   if (fs::exists(out)) {
-    nc::File file(out, nc::Mode::read);
-    const std::string made_with = file.text_attribute(nc::global, "sweep_overrides");
-    if (file.text_attribute(nc::global, "sweep_status") != "done")
-      throw SceneError(out + ": not a complete sweep member (no sweep_status = \"done\"); "
-                             "remove it to run the member again");
-    if (made_with != joined(member.overrides))
-      throw SceneError(out + ": made with other parameters (" + made_with + ") than member " +
-                       std::to_string(member.index) + " of " + spec.path + " (" +
-                       joined(member.overrides) + "); sweep into a new output directory");
-    for (const auto& c : result_columns()) {
-      const std::string name = std::string("sweep_") + c.name;
-      check(nc_get_att_double(file.id(), NC_GLOBAL, name.c_str(), &(r.*c.value)), out, c.name);
+    try {
+      r = read_result(out, spec, member);
+    } catch (const nc::Error& e) { // truncated or damaged: this member alone runs again
+      r.status = Status::failed;
+      r.error = std::string(e.what()) + ": the output is damaged; running the sweep again " +
+                "(without --gather) runs member " + std::to_string(member.index) + " anew";
     }
-    r.status = Status::done;
   } else if (std::ifstream in(member_path(spec, member.index, members, ".failed")); in) {
     r.status = Status::failed;
     for (std::string line; std::getline(in, line);) {

@@ -4,12 +4,16 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#if defined(__linux__)
+#include <sys/prctl.h>
+#endif
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <stdexcept>
 
@@ -25,8 +29,9 @@ pid_t launch(const Spec& spec, std::size_t index, std::size_t members,
              const std::string& executable) {
   const std::string log = member_path(spec, index, members, ".log");
   const std::string member = std::to_string(index);
-  std::vector<std::string> args{executable, "sweep",        spec.path,      "--member",
-                                member,     "--output-dir", spec.output_dir};
+  std::vector<std::string> args{executable,      "sweep",       spec.path,
+                                "--member",      member,        "--output-dir",
+                                spec.output_dir, "--worker-of", std::to_string(getpid())};
   for (const auto& set : spec.command_sets)
     args.insert(args.end(), {"--set", set});
   std::vector<char*> argv;
@@ -59,7 +64,41 @@ std::string how_it_ended(int status) {
   return "the worker exited with status " + std::to_string(WEXITSTATUS(status));
 }
 
+// What a worker that could not record its failure (its .failed file: a full disk) said of it:
+// the last "member I failed: ..." line of its log, if that could be written.
+std::string reason_in_log(const std::string& log, std::size_t index) {
+  const std::string mark = "member " + std::to_string(index) + " failed: ";
+  std::string reason;
+  std::ifstream in(log);
+  for (std::string line; std::getline(in, line);)
+    if (line.starts_with(mark) && line.size() > mark.size())
+      reason = line.substr(mark.size());
+  return reason;
+}
+
+// The reason of a member's failure when the worker recorded none (or an empty one).
+std::string unrecorded_reason(const Spec& spec, std::size_t index, std::size_t members,
+                              int status) {
+  const std::string reason = reason_in_log(member_path(spec, index, members, ".log"), index);
+  if (!reason.empty())
+    return reason;
+  if (no_space_left(spec.output_dir)) // nor could the worker write its log
+    return "no space left on device (the file system of " + spec.output_dir + " is full); " +
+           how_it_ended(status);
+  return how_it_ended(status) + " without a result; see its log";
+}
+
 } // namespace
+
+bool end_with_parent(long parent) {
+#if defined(__linux__)
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+#endif
+  // The sweep may have died before the signal was asked for: then the worker is another's child.
+  return static_cast<long>(getppid()) == parent;
+}
+
+namespace {} // namespace
 
 void run_workers(const Spec& spec, const std::vector<Member>& members,
                  const std::vector<std::size_t>& todo, unsigned jobs, const std::string& executable,
@@ -94,10 +133,12 @@ void run_workers(const Spec& spec, const std::vector<Member>& members,
     const std::size_t m = it->second;
     running.erase(it);
     Result r = recorded(spec, members[m], n);
-    // A worker that died without a record (a crash, out of memory) is recorded as failed.
-    if (r.status == Status::pending && !stopping) {
+    // A worker that died without a record (a crash, out of memory, a full disk) is recorded as
+    // failed, with what is known of why.
+    if ((r.status == Status::pending && !stopping) ||
+        (r.status == Status::failed && r.error.empty())) {
       r.status = Status::failed;
-      r.error = how_it_ended(status) + " without a result; see its log";
+      r.error = unrecorded_reason(spec, m, n, status);
       record_failure(spec, members[m], n, r);
     }
     ++finished;

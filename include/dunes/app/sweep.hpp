@@ -101,6 +101,39 @@ Result run_member(const Spec& spec, const Member& member, std::size_t members,
 // message) or pending. A complete output made with other overrides is refused (SceneError).
 Result recorded(const Spec& spec, const Member& member, std::size_t members);
 
+// The lock of one member (DIR/member_NNNN.lock, flock): a worker holds it while it runs the
+// member, so that a worker left running by a sweep that was killed and one of the sweep resumed
+// never write the same files. With `wait`, waits for it (an earlier worker ends soon: it has a
+// parent-death signal); without, held() says whether it was free.
+class MemberLock {
+public:
+  MemberLock(const Spec& spec, const Member& member, std::size_t members, bool wait);
+  ~MemberLock();
+  MemberLock(const MemberLock&) = delete;
+  MemberLock& operator=(const MemberLock&) = delete;
+  bool held() const { return fd_ >= 0; }
+  void release_and_remove(); // of a finished member: no worker will want it again
+
+private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+// Removes what an attempt at the member killed outright left (its <name>.<pid>.tmp files) and,
+// of a done member, the .part output and checkpoint it no longer needs. Call with its lock held.
+void remove_stale_files(const Spec& spec, const Member& member, std::size_t members, bool done);
+
+// remove_stale_files for each selected member whose lock is free (and the lock of a done one).
+void tidy_members(const Spec& spec, const std::vector<Member>& members,
+                  const std::vector<std::size_t>& selection);
+
+// Whether the file system of `dir` has no block left for this user (a full disk).
+bool no_space_left(const std::string& dir);
+
+// In a worker: asks for SIGTERM when the sweep (process `parent`) dies, so that a sweep killed
+// outright (SIGKILL) leaves no worker running on; false if it has died already.
+bool end_with_parent(long parent);
+
 // Members i with i % n == k (0 <= k < n): one shard of a job array.
 std::vector<std::size_t> shard(std::size_t members, std::size_t k, std::size_t n);
 
