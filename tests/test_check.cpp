@@ -73,6 +73,15 @@ TEST(SceneToml, OverridesAndAnInitialFileAreWrittenAsTheSceneUsesThem) {
       << from_file;
 }
 
+TEST(SceneToml, TextWithQuotesAndBackslashesReadsBackAsItWas) {
+  const Scene scene = parse_scene("[output]\nfile = 'out \"a\" \\ b\\\\.nc'\n", "quoted.toml");
+  ASSERT_EQ(scene.params.output.file, "out \"a\" \\ b\\\\.nc");
+  const std::string text = scene_toml(scene);
+  const Scene back = parse_scene(text, "back.toml");
+  EXPECT_EQ(back.params.output.file, scene.params.output.file) << text;
+  EXPECT_EQ(back.effective(), scene.effective());
+}
+
 TEST(SceneWarnings, AGridUnderResolvingTheSaturationLengthOrAFlowBelowThresholdIsWarnedOf) {
   const std::string heap = "[initial]\nshape = \"heap\"\nheight = 0.02\nlength = 0.2\n";
   EXPECT_TRUE(

@@ -649,7 +649,22 @@ std::string format_value(const Value& v) {
         s += ".0";
       return s;
     }
-    std::string operator()(const std::string& s) const { return "\"" + s + "\""; }
+    std::string operator()(const std::string& s) const { // a TOML basic string
+      std::string out = "\"";
+      for (const char c : s) {
+        if (c == '"' || c == '\\') {
+          out += '\\';
+          out += c;
+        } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+          char code[8];
+          std::snprintf(code, sizeof code, "\\u%04X", static_cast<unsigned>(c));
+          out += code;
+        } else {
+          out += c;
+        }
+      }
+      return out + "\"";
+    }
   };
   return std::visit(Visitor{}, v);
 }
