@@ -88,6 +88,22 @@ TEST(Cli, BadSceneExitsWithStatusTwoAndAClearMessage) {
   EXPECT_EQ(run("run " + write_scene("ok.toml", tiny).string() + " --set grid.nx=-5").status, 2);
 }
 
+TEST(Cli, RunWarnsOfWhatCheckWarnsOfUnlessQuiet) {
+  std::string coarse = tiny; // 16 cells of 62 mm: the saturation length under-resolved
+  coarse.replace(coarse.find("nx = 128"), 8, "nx = 16");
+  const fs::path scene = write_scene("coarse.toml", coarse);
+  const fs::path out = scratch() / "coarse.nc";
+  const auto check = run("check " + scene.string());
+  const std::string warning = "dunes: warning: the grid under-resolves the saturation length";
+  ASSERT_NE(check.output.find(warning), std::string::npos) << check.output;
+  const auto loud = run("run " + scene.string() + " --overwrite -o " + out.string());
+  EXPECT_EQ(loud.status, 0) << loud.output;
+  EXPECT_NE(loud.output.find(warning), std::string::npos) << loud.output;
+  const auto quiet = run("run " + scene.string() + " -q --overwrite -o " + out.string());
+  EXPECT_EQ(quiet.status, 0) << quiet.output;
+  EXPECT_EQ(quiet.output.find("warning"), std::string::npos) << quiet.output;
+}
+
 TEST(Cli, RunWritesOutputAndNeverOverwritesSilently) {
   const fs::path scene = write_scene("run.toml", tiny);
   const fs::path out = scratch() / "run.nc";

@@ -151,13 +151,18 @@ int main(int argc, char** argv) {
     const dunes::Scene scene = dunes::load_scene(scene_path, overrides);
     run_output = output_path.empty() ? scene.params.output.file : output_path;
     run_checkpoint = dunes::checkpoint_path(scene.params, run_output);
+    const auto print_warnings = [&scene] {
+      for (const auto& warning : dunes::scene_warnings(scene))
+        std::fprintf(stderr, "dunes: warning: %s\n", dunes::escaped(warning).c_str());
+    };
     if (*check) {
       dunes::initial_bed(scene); // reads (and checks) an initial profile file
       std::cout << (as_toml ? dunes::scene_toml(scene) : dunes::describe_scene(scene));
-      for (const auto& warning : dunes::scene_warnings(scene))
-        std::fprintf(stderr, "dunes: warning: %s\n", warning.c_str());
+      print_warnings();
       return 0;
     }
+    if (!quiet) // what check would say of the scene, before the run does it
+      print_warnings();
     if (output_option->count() > 0 && output_path.empty())
       throw dunes::SceneError("-o: the file name is empty");
     // Before the model, its FFTW plans and the output exist: they do not fail cleanly.
