@@ -124,6 +124,7 @@ add_library(dunes_app
   src/run_summary.cpp
   src/bmi.cpp
   src/check.cpp
+  src/memory_budget.cpp
   src/reference_docs.cpp
   src/diagnostics/shape.cpp
   src/diagnostics/steady.cpp
@@ -136,6 +137,7 @@ add_library(dunes_app
   src/sweep/member.cpp
   src/sweep/index.cpp
   src/sweep/workers.cpp
+  src/sweep/member_files.cpp
 )
 add_dependencies(dunes_app dunes_version)
 # dunes::core, the application library with the model under it, as in the build tree.

@@ -12,10 +12,13 @@
 #include <sstream>
 #include <string>
 #include <unistd.h>
+#include <utility>
+#include <vector>
 
 #include "cli_runner.hpp"
 #include "netcdf_compare.hpp"
 #include "scratch_files.hpp"
+#include "small_disk.hpp"
 
 #include "dunes/app/reference_docs.hpp"
 
@@ -83,6 +86,22 @@ TEST(Cli, BadSceneExitsWithStatusTwoAndAClearMessage) {
   EXPECT_EQ(run("run /nonexistent.toml").status, 2);
   EXPECT_EQ(run("").status, 2);
   EXPECT_EQ(run("run " + write_scene("ok.toml", tiny).string() + " --set grid.nx=-5").status, 2);
+}
+
+TEST(Cli, RunWarnsOfWhatCheckWarnsOfUnlessQuiet) {
+  std::string coarse = tiny; // 16 cells of 62 mm: the saturation length under-resolved
+  coarse.replace(coarse.find("nx = 128"), 8, "nx = 16");
+  const fs::path scene = write_scene("coarse.toml", coarse);
+  const fs::path out = scratch() / "coarse.nc";
+  const auto check = run("check " + scene.string());
+  const std::string warning = "dunes: warning: the grid under-resolves the saturation length";
+  ASSERT_NE(check.output.find(warning), std::string::npos) << check.output;
+  const auto loud = run("run " + scene.string() + " --overwrite -o " + out.string());
+  EXPECT_EQ(loud.status, 0) << loud.output;
+  EXPECT_NE(loud.output.find(warning), std::string::npos) << loud.output;
+  const auto quiet = run("run " + scene.string() + " -q --overwrite -o " + out.string());
+  EXPECT_EQ(quiet.status, 0) << quiet.output;
+  EXPECT_EQ(quiet.output.find("warning"), std::string::npos) << quiet.output;
 }
 
 TEST(Cli, RunWritesOutputAndNeverOverwritesSilently) {
@@ -567,19 +586,7 @@ namespace {
 // machine does not let a test mount one.
 std::optional<std::string> on_small_disk(const std::string& name, const std::string& size,
                                          const std::string& commands) {
-  const fs::path dir = scratch() / name;
-  fs::create_directories(dir);
-  const fs::path script = dunes::test::write_file(
-      scratch() / (name + ".sh"), "mount -t tmpfs -o size=" + size + " tmpfs " + dir.string() +
-                                      " || exit 99\n" + commands + "\necho status=$?\n");
-  FILE* pipe = popen(("unshare -rm sh " + script.string() + " 2>&1").c_str(), "r");
-  std::string text;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe))
-    text += buffer;
-  if (pclose(pipe) != 0)
-    return std::nullopt;
-  return text;
+  return dunes::test::on_small_disk(scratch() / name, size, commands);
 }
 
 // The records of an output are whole: times every `every` s and finite beds.
@@ -666,4 +673,100 @@ TEST(Cli, TheGuardsMessageNeedsNoSceneFileAtTheEnd) {
                       out.string() + ".ckpt"),
             std::string::npos)
       << text;
+}
+
+namespace {
+
+// A full 3D bed of 55296 cells (about 110 MB of address space in all) with records and a
+// checkpoint: big enough that limits near the program's own size fail in the model, the
+// transforms' plans or the output.
+const char* wide_bed = "[grid]\nnx = 576\nlength = 0.6\nboundary = \"open\"\n"
+                       "[slices]\nny = 96\nwidth = 0.2\nboundary = \"periodic\"\nshear = \"full\"\n"
+                       "[grains]\ndiameter = 0.2e-3\n[flow]\nu_star = 0.016\n"
+                       "influx_fraction = 0.0\n[initial]\nshape = \"cone\"\nvolume = 4.48e-5\n"
+                       "height = 21.6e-3\ncentre = 0.18\n[time]\nduration = 0.3\n"
+                       "[output]\nevery = 0.1\ncheckpoint_every = 0.15\n";
+
+// The sanitizers reserve terabytes of address space: no run of theirs fits under ulimit -v.
+bool sanitized() {
+#if defined(__SANITIZE_ADDRESS__)
+  return true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  return true;
+#endif
+#endif
+  return false;
+}
+
+dunes::test::CliResult run_under_limit(int megabytes, const std::string& args) {
+  return dunes::test::run_shell("bash -c 'ulimit -v " + std::to_string(megabytes * 1024) +
+                                "; exec " + DUNES_CLI + " " + args + "'");
+}
+
+// The MB a refusal says the run needs (0 if it says none).
+int megabytes_needed(const std::string& text) {
+  const auto at = text.find(" MB needed");
+  if (at == std::string::npos)
+    return 0;
+  const auto start = text.find_last_of('(', at);
+  return std::atoi(text.c_str() + start + 1);
+}
+
+} // namespace
+
+TEST(Cli, AnAddressSpaceLimitGivesAFinishedRunOrAClearRefusalNeverACrash) {
+  if (sanitized())
+    GTEST_SKIP() << "a sanitized build cannot run under ulimit -v";
+  const fs::path scene = write_scene("wide.toml", wide_bed);
+  int finished = 0, refused = 0;
+  for (const auto& [limit, threads] : std::vector<std::pair<int, int>>{
+           {40, 1}, {80, 1}, {100, 1}, {120, 1}, {300, 1}, {90, 2}, {115, 2}, {300, 2}}) {
+    const fs::path out = scratch() / ("wide_" + std::to_string(limit) + ".nc");
+    fs::remove(out);
+    fs::remove(out.string() + ".ckpt");
+    const auto r = run_under_limit(limit, "run " + scene.string() + " -q -o " + out.string() +
+                                              " --threads " + std::to_string(threads));
+    const std::string what =
+        std::to_string(limit) + " MB, " + std::to_string(threads) + " threads: " + r.output;
+    ASSERT_EQ(r.signal, 0) << what;
+    ASSERT_LT(r.status, 128) << what; // a signal, as the shell reports it
+    if (r.status == 127) { // the loader could not map the program's libraries: it never ran
+      EXPECT_NE(r.output.find("error while loading shared libraries"), std::string::npos) << what;
+      EXPECT_FALSE(fs::exists(out)) << what;
+    } else if (r.status == 0) {
+      ++finished;
+      EXPECT_EQ(dunes::test::read_all(out.string(), "time").size(), 4u) << what;
+    } else {
+      ++refused;
+      EXPECT_EQ(r.status, 3) << what;
+      EXPECT_NE(r.output.find("dunes: the run failed: not enough memory for a full 3D run of "
+                              "55296 cells ("),
+                std::string::npos)
+          << what;
+      EXPECT_GT(megabytes_needed(r.output), limit) << what;
+      EXPECT_FALSE(fs::exists(out)) << what; // refused before anything was written
+    }
+  }
+  EXPECT_GT(finished, 0);
+  EXPECT_GT(refused, 0);
+}
+
+TEST(Cli, ARunGivenTheMemoryItsRefusalAskedForFinishes) {
+  if (sanitized())
+    GTEST_SKIP() << "a sanitized build cannot run under ulimit -v";
+  const fs::path scene = write_scene("wide_enough.toml", wide_bed);
+  const fs::path out = scratch() / "wide_enough.nc";
+  for (int threads : {1, 2}) {
+    fs::remove(out);
+    fs::remove(out.string() + ".ckpt");
+    const std::string args = "run " + scene.string() + " -q -o " + out.string() + " --threads " +
+                             std::to_string(threads);
+    const auto refused = run_under_limit(85, args);
+    ASSERT_EQ(refused.status, 3) << refused.output;
+    const int needed = megabytes_needed(refused.output);
+    ASSERT_GT(needed, 85) << refused.output;
+    const auto given = run_under_limit(needed + 1, args);
+    EXPECT_EQ(given.status, 0) << needed << " MB: " << given.output;
+  }
 }
