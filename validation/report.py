@@ -544,6 +544,11 @@ def section_mechanisms():
                             "mechanisms.py")
 
 
+def section_barchan_mechanisms():
+    return included_section("barchan_mechanisms", "12. The reversal mechanisms on the aeolian "
+                            "barchan", "--mechanisms", "barchan_mechanisms.py")
+
+
 def section_subaqueous():
     """Sections 10 and 11: the model's minimal barchan and the subaqueous barchan's reversal
     against its 2D counterpart (run_all --subaqueous)."""
@@ -591,7 +596,7 @@ def main(resolutions):
         COLLAPSE_SECTION,
         section_developed(ref, study), section_static_and_mass(ref),
         section_convergence(all_rows), section_ci(all_rows), section_barchan(),
-        section_mechanisms(), section_subaqueous()]
+        section_mechanisms(), section_subaqueous(), section_barchan_mechanisms()]
     with open(os.path.join(VALIDATION, "REPORT.md"), "w") as f:
         f.write("\n".join(parts))
     print(f"report: wrote {os.path.join(VALIDATION, 'REPORT.md')}")
