@@ -38,5 +38,5 @@ if(DUNES_BUILD_TESTS)
   add_test(NAME pip_install
            COMMAND ${PROJECT_SOURCE_DIR}/tests/pip_install/check_pip_install.sh ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/pip_install)
-  set_tests_properties(pip_install PROPERTIES TIMEOUT 300 LABELS pip_install)
+  set_tests_properties(pip_install PROPERTIES TIMEOUT 600 LABELS pip_install)
 endif()
