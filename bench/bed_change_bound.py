@@ -28,17 +28,19 @@ flume = trade.flume
 GRID = {"flume": 4096, "barchan": 512}  # the scenes' own resolutions
 
 
-def bound_in_diameters(scene, fraction, dunes):
-    """f dx tan(theta_dyn) in grain diameters (the unit of the bound's earlier key), for the
-    scene's grid, grains and angle."""
+def cell_rise_in_diameters(scene, dunes):
+    """One cell's rise at the dynamic angle, min(dx, dy) tan(theta_dyn), in grain diameters (the
+    unit of the bound's earlier key), for the scene's grid, grains and angle at GRID cells."""
     scene_file = flume.scene_path("c") if scene == "flume" else trade.BARCHAN_SCENE
     text = subprocess.run([dunes, "check", scene_file, "--toml", "--set",
                            f"grid.nx={GRID[scene]}"], capture_output=True, text=True,
                           check=True).stdout
     p = tomllib.loads(text)
-    dx = p["grid"]["length"] / p["grid"]["nx"]
+    cell = p["grid"]["length"] / p["grid"]["nx"]
+    if p.get("slices", {}).get("ny", 1) > 1:
+        cell = min(cell, p["slices"]["width"] / p["slices"]["ny"])
     slope = math.tan(math.radians(p["avalanche"]["dynamic_angle_deg"]))
-    return fraction * dx * slope / p["grains"]["diameter"]
+    return cell * slope / p["grains"]["diameter"]
 
 
 def main(argv=None):
@@ -55,12 +57,12 @@ def main(argv=None):
     for scene in scenes:
         out_dir = os.path.join(a.out, scene)
         os.makedirs(out_dir, exist_ok=True)
+        rise = cell_rise_in_diameters(scene, a.dunes)
         runs = []
         for f in fractions:
-            d = bound_in_diameters(scene, f, a.dunes)
             run = trade.run(scene, f"f{f:g}", GRID[scene], [f"time.max_dh_repose_fraction={f:g}"],
                             out_dir, a.dunes, a.resume)
-            run.update(fraction=f, diameters=d)
+            run.update(fraction=f, diameters=f * rise)
             runs.append(run)
         ref = runs[0]
         ref_numbers, ref_profile = trade.phase_numbers(ref["path"]), trade.final_profile(ref["path"])

@@ -90,7 +90,6 @@ public:
       items_.push_back(make());
   }
   T& mine() { return items_[worker_index()]; }
-  std::size_t size() const { return items_.size(); }
 
 private:
   std::vector<T> items_;

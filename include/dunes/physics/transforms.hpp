@@ -28,7 +28,6 @@ public:
   RowTransforms(const RowTransforms&) = delete;
   RowTransforms& operator=(const RowTransforms&) = delete;
 
-  std::size_t size() const { return n_; }
   std::size_t modes() const { return n_ / 2 + 1; }
   std::size_t chunks() const { return chunks_; }
   std::size_t rows_per_chunk() const { return rows_per_chunk_; }
@@ -60,8 +59,6 @@ public:
   ColumnTransforms(const ColumnTransforms&) = delete;
   ColumnTransforms& operator=(const ColumnTransforms&) = delete;
 
-  std::size_t size() const { return n_; }
-  std::size_t columns_per_chunk() const { return columns_; }
   // A buffer for one chunk.
   FftwArray<std::complex<double>> buffer() const { return fftw_complexes(n_ * columns_); }
   // In place: e^{-iky} (forward) or e^{+iky} (backward), unnormalised.
