@@ -69,6 +69,7 @@ add_library(dunes_model
   src/physics/stability.cpp
   src/physics/transverse.cpp
   src/physics/flow_history.cpp
+  src/physics/stiff_flux.cpp
   src/closures/slice_closure.cpp
   src/closures/full_closure.cpp
   src/model.cpp
@@ -76,6 +77,7 @@ add_library(dunes_model
   src/initial.cpp
   src/integrators/explicit.cpp
   src/integrators/adaptive.cpp
+  src/integrators/rosenbrock.cpp
   src/simulation.cpp
   src/breakdown.cpp
 )

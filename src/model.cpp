@@ -152,8 +152,8 @@ void SlicedModel::set_flow(const Flow& flow) {
   transverse_ = transverse_settings(now, scales_, dy_);
   const LinearBed unit = linear_bed();
   // The stiffer of the two relaxations bounds the step (the shorter length relaxes faster).
-  const double beta = std::max(relaxation_weight(saturation_), deposition_weight(saturation_));
-  radius_per_Qtau_ = closure_->radius_per_Qtau(unit, beta);
+  relaxation_beta_ = std::max(relaxation_weight(saturation_), deposition_weight(saturation_));
+  radius_per_Qtau_ = closure_->radius_per_Qtau(unit, relaxation_beta_);
 }
 
 LinearBed SlicedModel::linear_bed() const {
@@ -310,19 +310,48 @@ void SlicedModel::remember_brinks(std::span<const double> h) {
                         std::span(brinks_).subspan(j * nx, nx));
 }
 
+double SlicedModel::stiffest_Q_tau() const {
+  return scales_.tau0 * q_sat_law_.largest_derivative(fields_.tau);
+}
+
 double SlicedModel::stable_step(double fraction) const {
   if (flow_.direction == 0 || flow_.u_star <= 0.0)
     return std::numeric_limits<double>::infinity();
-  const double steepest_response = q_sat_law_.largest_derivative(fields_.tau);
   // Streamwise modes fill a half-disc of this radius; transverse ones add at most 4 D / dy^2
   // along the negative real axis, so the sum stays in the half-disc of the summed radius.
-  double radius = scales_.tau0 * steepest_response * radius_per_Qtau_;
+  double radius = stiffest_Q_tau() * radius_per_Qtau_;
   radius *= 1.0 + closure_->cross_slice_radius_ratio(); // 1 for a closure that crosses none
   if (transverse())
     radius += 4.0 * largest_diffusivity_ / (dy_ * dy_);
   if (radius <= 0.0)
     return std::numeric_limits<double>::infinity();
   return fraction * ssprk3_stability_radius / radius;
+}
+
+double SlicedModel::explicit_remainder_step(double fraction) const {
+  if (flow_.direction == 0 || flow_.u_star <= 0.0)
+    return std::numeric_limits<double>::infinity();
+  double radius = stiffest_Q_tau() * radius_per_Qtau_ * closure_->cross_slice_radius_ratio();
+  if (transverse())
+    radius += 4.0 * largest_diffusivity_ / (dy_ * dy_);
+  // Without an implicit part the two-stage scheme is Heun's, whose reach along the negative
+  // real axis is 2; the cross-slice flux is not only diffusive, so 1 is taken for the sum.
+  if (radius <= 0.0)
+    return std::numeric_limits<double>::infinity();
+  return fraction / radius;
+}
+
+void SlicedModel::solve_stiff_fluxes(StiffFluxSolve& solve, std::span<double> q, double Q_tau,
+                                     double g_dt) const {
+  if (flow_.direction == 0 || flow_.u_star <= 0.0)
+    return;
+  solve.set_bed(linear_bed(), relaxation_beta_);
+  const auto qx = q.first(ny_ * (grid_.nx + 1));
+  if (flow_.direction < 0)
+    mirror_slice_faces(qx);
+  solve.solve(qx, Q_tau, g_dt);
+  if (flow_.direction < 0)
+    mirror_slice_faces(qx);
 }
 
 } // namespace dunes

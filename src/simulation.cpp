@@ -13,6 +13,8 @@ namespace dunes {
 std::unique_ptr<Stepper> make_stepper(const SlicedModel& model, const SimulationSettings& s) {
   if (s.integrator == Integrator::ssp_rk3)
     return std::make_unique<ExplicitStepper>(model);
+  if (s.integrator == Integrator::ros2)
+    return std::make_unique<RosenbrockStepper>(model, s.adaptive);
   AdaptiveSettings adaptive = s.adaptive;
   adaptive.table = s.integrator == Integrator::heun_euler         ? "ARKODE_HEUN_EULER_2_1_2"
                    : s.integrator == Integrator::bogacki_shampine ? "ARKODE_BOGACKI_SHAMPINE_4_2_3"

@@ -12,6 +12,7 @@
 
 #include "dunes/base/parallel.hpp"
 #include "dunes/integrators/explicit.hpp"
+#include "dunes/integrators/rosenbrock.hpp"
 #include "dunes/model/model.hpp"
 
 using namespace dunes;
@@ -63,16 +64,22 @@ struct Outcome {
   std::vector<double> h, tau, q;
 };
 
-// 25 SSP-RK3 steps (with avalanches) of the case on `threads` workers.
-Outcome run(const Case& c, int threads) {
+// 25 steps (with avalanches) of the case on `threads` workers: SSP-RK3, or the linearly implicit
+// ROS2 at steps of up to 4 explicit limits.
+Outcome run(const Case& c, int threads, bool implicit = false) {
   const Threads workers(threads);
   SlicedModel model(params_of(c), std::vector<double>(c.nx * c.ny, 0.0));
-  ExplicitStepper stepper(model);
+  ExplicitStepper explicit_stepper(model);
+  RosenbrockStepper implicit_stepper(model, AdaptiveSettings{});
+  Stepper& stepper = implicit ? static_cast<Stepper&>(implicit_stepper) : explicit_stepper;
   State s;
   s.h = cone(c);
   const StepControl control;
-  for (int k = 0; k < 25; ++k)
+  for (int k = 0; k < 25; ++k) {
+    if (implicit)
+      implicit_stepper.plan_step(4.0 * stepper.next_step(model, s, control));
     stepper.step(model, s, control, 1e9);
+  }
   return {s.h, model.fields().tau, model.fields().q};
 }
 
@@ -112,8 +119,9 @@ TEST(Parallel, RangesAreContiguousAndCoverEveryIndexOnce) {
   }
 }
 
-TEST(Parallel, EveryFidelityStepsToTheSameBitsOnOneTwoAndThreeThreads) {
-  const std::vector<Case> cases = {
+namespace {
+const std::vector<Case>& fidelities() {
+  static const std::vector<Case> cases = {
       {"profile", 256, 1, Boundary::periodic, true, false, Coupling::none, 1},
       {"sliced ring, flux-proportional", 64, 13, Boundary::periodic, true, false,
        Coupling::flux_proportional, 1},
@@ -123,15 +131,28 @@ TEST(Parallel, EveryFidelityStepsToTheSameBitsOnOneTwoAndThreeThreads) {
       {"full ring", 64, 14, Boundary::periodic, true, true, Coupling::flux_proportional, 1},
       {"full open reversed, walls", 64, 9, Boundary::open, false, true, Coupling::linear, -1},
   };
-  for (const Case& c : cases) {
+  return cases;
+}
+
+void expect_same_bits_on_any_thread_count(bool implicit) {
+  for (const Case& c : fidelities()) {
     SCOPED_TRACE(c.name);
-    const Outcome one = run(c, 1);
+    const Outcome one = run(c, 1, implicit);
     ASSERT_GT(*std::max_element(one.tau.begin(), one.tau.end()), 0.0); // the flow moves sand
     for (int threads : {2, 3}) {
-      const Outcome many = run(c, threads);
+      const Outcome many = run(c, threads, implicit);
       EXPECT_TRUE(same_bits(one.h, many.h)) << "h on " << threads << " threads";
       EXPECT_TRUE(same_bits(one.tau, many.tau)) << "tau on " << threads << " threads";
       EXPECT_TRUE(same_bits(one.q, many.q)) << "q on " << threads << " threads";
     }
   }
+}
+} // namespace
+
+TEST(Parallel, EveryFidelityStepsToTheSameBitsOnOneTwoAndThreeThreads) {
+  expect_same_bits_on_any_thread_count(false);
+}
+
+TEST(Parallel, TheLinearlyImplicitStepGivesTheSameBitsOnOneTwoAndThreeThreads) {
+  expect_same_bits_on_any_thread_count(true);
 }

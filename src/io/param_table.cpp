@@ -324,14 +324,16 @@ std::vector<ParamSpec> build_table() {
             "guard: most time steps of a run", "",
             [](SceneParams& p) -> long& { return p.time.max_steps; }),
     choice("time", "integrator", integrator_names,
-           "time stepping: SSP-RK3 at time.cfl of its stability limit, or an adaptive embedded "
-           "Runge-Kutta pair with error control (orders 2(1), 3(2), 5(4))", "§10.4",
+           "time stepping: SSP-RK3 at time.cfl of its stability limit, an adaptive embedded "
+           "Runge-Kutta pair with error control (orders 2(1), 3(2), 5(4)), or the linearly "
+           "implicit Rosenbrock-W scheme ROS2 with error control, free of the fast-wave limit",
+           "§10.4, §10.8",
            [](SceneParams& p) -> Integrator& { return p.time.integrator; }),
     real("time", "relative_tolerance", "1", {1e-12, 1.0, false, true},
-         "relative error per step of the adaptive integrators", "§10.4",
+         "relative error per step of the adaptive integrators and ros2", "§10.4",
          [](SceneParams& p) -> double& { return p.time.relative_tolerance; }),
     real("time", "absolute_tolerance", "m", closed(1e-15, 1.0),
-         "absolute bed error per step of the adaptive integrators", "§10.4",
+         "absolute bed error per step of the adaptive integrators and ros2", "§10.4",
          [](SceneParams& p) -> double& { return p.time.absolute_tolerance; }),
     // [initial]
     choice("initial", "shape", initial_shape_names,

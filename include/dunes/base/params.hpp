@@ -16,7 +16,7 @@ enum class SaturationScheme { exponential, implicit_upwind };
 enum class FullShearKernel { geometrical, weng };
 // Time integration: the fixed-form SSP-RK3 at a fraction of its stability limit, or an adaptive
 // embedded ERK pair of ARKODE with error control (integrators/adaptive.hpp).
-enum class Integrator { ssp_rk3, heun_euler, bogacki_shampine, dormand_prince };
+enum class Integrator { ssp_rk3, heun_euler, bogacki_shampine, dormand_prince, ros2 };
 enum class InitialShape { flat, heap, gaussian, sinusoid, file, cone, gaussian_hill };
 
 // Resolution presets: cells per saturation length, 2, 4 or 8 (bench/accuracy_trade.py).

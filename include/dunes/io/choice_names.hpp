@@ -49,7 +49,8 @@ inline constexpr auto integrator_names =
     std::to_array<Named<Integrator>>({{"ssp_rk3", Integrator::ssp_rk3},
                                       {"heun_euler", Integrator::heun_euler},
                                       {"bogacki_shampine", Integrator::bogacki_shampine},
-                                      {"dormand_prince", Integrator::dormand_prince}});
+                                      {"dormand_prince", Integrator::dormand_prince},
+                                      {"ros2", Integrator::ros2}});
 inline constexpr auto initial_shape_names =
     std::to_array<Named<InitialShape>>({{"flat", InitialShape::flat},
                                         {"heap", InitialShape::heap},

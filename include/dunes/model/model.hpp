@@ -32,6 +32,7 @@
 #include "dunes/physics/bubble.hpp"
 #include "dunes/physics/saturation.hpp"
 #include "dunes/physics/stability.hpp"
+#include "dunes/physics/stiff_flux.hpp"
 #include "dunes/physics/transport.hpp"
 #include "dunes/physics/transverse.hpp"
 
@@ -92,6 +93,18 @@ public:
   // limit for the stresses and fluxes of the last evaluation (physics/stability.hpp,
   // physics/transverse.hpp).
   double stable_step(double fraction) const;
+  // The step limit (s) of what a linearly implicit step leaves explicit (physics.md §10.8): the
+  // transverse diffusion and the full closure's flux across slices, at `fraction` of the reach
+  // of the two-stage scheme along the negative real axis; infinite for a profile.
+  double explicit_remainder_step(double fraction) const;
+  // tau0 times the largest dq_s/dtau over the stresses of the last evaluation (m^2/s): the Q_tau
+  // of the stiffest streamwise response, which the stability limit and the implicit solve use.
+  double stiffest_Q_tau() const;
+  // The linearly implicit flux of a Rosenbrock-W stage (physics/stiff_flux.hpp) on the x-faces
+  // of q, in the flow's frame, for the streamwise response Q_tau (m^2/s; a step's stiffest_Q_tau
+  // at its start) and g_dt (s).
+  void solve_stiff_fluxes(StiffFluxSolve& solve, std::span<double> q, double Q_tau,
+                          double g_dt) const;
 
   const FluxFields& fields() const { return fields_; }
   const Scales& scales() const { return scales_; }
@@ -142,6 +155,7 @@ private:
   SaturationSettings saturation_;
   TransverseSettings transverse_;
   Avalanches avalanches_;
+  double relaxation_beta_ = 0.0;     // of the stiffer relaxation, for the linearised bed (§6.3)
   double radius_per_Qtau_ = 0.0;     // spectral radius of the linear operator per unit Q_tau (1/s)
   double largest_diffusivity_ = 0.0; // of the last transverse evaluation (m^2/s)
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "dunes/integrators/adaptive.hpp"
+#include "dunes/integrators/rosenbrock.hpp"
 #include "dunes/integrators/explicit.hpp"
 #include "dunes/model/model.hpp"
 

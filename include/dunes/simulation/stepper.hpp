@@ -39,7 +39,7 @@ public:
   // The length (s) of the next step() from `state` unless the caller's limit comes first: the
   // allowed_step of the bed's fluxes, which it evaluates (so the model's fields are then the
   // bed's). SSP-RK3 takes exactly this long; the adaptive schemes' error control keeps below it.
-  double next_step(SlicedModel& model, const State& state, const StepControl& control);
+  virtual double next_step(SlicedModel& model, const State& state, const StepControl& control);
   // Saves or loads what the scheme carries from one step to the next beyond the State, so that a
   // restart continues exactly (nothing for a scheme without memory).
   virtual void serialize(Archive&) {}
