@@ -17,8 +17,8 @@ against wall time) with the grid.accuracy presets marked.
                    512 x 128 among them (the "fast" preset there: presets set nx only).
 
 Usage: /usr/bin/python3 bench/accuracy_trade.py [--scene flume|barchan] [--out DIR]
-       [--nx LIST] [--reference-nx N] [--reference-file RUN.nc] [-j 1] [--resume]
-       [--dunes PATH]
+       [--nx LIST] [--reference-nx N] [--reference-file RUN.nc] [--integrators LABELS]
+       [-j 1] [--resume] [--dunes PATH]
 The runs are serial by default so that wall times compare; -j 2 halves the time on two idle
 cores at the price of noisier timings. --resume keeps every run already finished in DIR.
 """
@@ -51,6 +51,16 @@ INTEGRATORS = {  # label -> --set overrides
                               "time.relative_tolerance=1e-3"],
     "bogacki_shampine 1e-5": ['time.integrator="bogacki_shampine"',
                               "time.relative_tolerance=1e-5", "time.absolute_tolerance=1e-8"],
+    # ROS2 (physics.md §10.8) with its step left to the bed-change bound on the step's actual
+    # change (f = time.max_dh_repose_fraction), and with its error control at 1e-3
+    "ros2 f 0.25": ['time.integrator="ros2"', "time.relative_tolerance=0.9",
+                    "time.absolute_tolerance=1"],
+    "ros2 f 0.5": ['time.integrator="ros2"', "time.relative_tolerance=0.9",
+                   "time.absolute_tolerance=1", "time.max_dh_repose_fraction=0.5"],
+    "ros2 f 1": ['time.integrator="ros2"', "time.relative_tolerance=0.9",
+                 "time.absolute_tolerance=1", "time.max_dh_repose_fraction=1"],
+    "ros2 1e-3": ['time.integrator="ros2"', "time.relative_tolerance=1e-3",
+                  "time.absolute_tolerance=1e-5", "time.max_dh_repose_fraction=1"],
 }
 BARCHAN_SCENE = os.path.join(ROOT, "configs", "barchan", "aeolian_gaussian_hill.toml")
 ALL = list(INTEGRATORS)
@@ -192,6 +202,8 @@ def main(argv=None):
     ap.add_argument("--reference-nx", type=int)
     ap.add_argument("--reference-file", help="an existing run of the scene to use as the "
                     "reference (at --reference-nx cells) instead of running it")
+    ap.add_argument("--integrators", help="comma-separated labels of INTEGRATORS to run at "
+                    "every resolution instead of the scene's choice")
     ap.add_argument("-j", type=int, default=1)
     ap.add_argument("--resume", action="store_true")
     ap.add_argument("--dunes", default=flume.DEFAULT_DUNES)
@@ -203,8 +215,12 @@ def main(argv=None):
     ref_label, ref_nx, ref_settings = scene["reference"]
     ref_nx = args.reference_nx or ref_nx
     at = scene["at"]
+    chosen = args.integrators.split(",") if args.integrators else None
+    unknown = [c for c in chosen or [] if c not in INTEGRATORS]
+    if unknown:
+        ap.error(f"--integrators: unknown {unknown}; known: {list(INTEGRATORS)}")
     grid = [(label, nx, INTEGRATORS[label]) for nx in resolutions
-            for label in at.get(nx, at.get("all", ALL))]
+            for label in chosen or at.get(nx, at.get("all", ALL))]
     jobs = grid if args.reference_file else [(ref_label, ref_nx, ref_settings)] + grid
     with futures.ThreadPoolExecutor(args.j) as pool:
         rows = list(pool.map(lambda g: run(args.scene, *g, out_dir, args.dunes, args.resume),

@@ -35,16 +35,11 @@ RosenbrockStepper::RosenbrockStepper(const SlicedModel& model, const AdaptiveSet
       stage_(model.cells()), k_(model.cells()) {}
 
 double RosenbrockStepper::step_cap(const SlicedModel& model, const StepControl& c) const {
-  const double rate = largest_magnitude(dhdt_);
-  double dt = std::min(model.explicit_remainder_step(c.cfl), c.max_dt);
-  if (rate > 0.0)
-    dt = std::min(dt, c.max_dh / rate);
-  return dt;
+  return std::min(model.explicit_remainder_step(c.cfl), c.max_dt);
 }
 
 double RosenbrockStepper::next_step(SlicedModel& model, const State& s, const StepControl& c) {
   model.face_fluxes(s.h, 0.0, q_);
-  model.tendency(q_, dhdt_);
   const double cap = step_cap(model, c);
   return planned_ > 0.0 ? std::min(planned_, cap) : std::min(model.stable_step(c.cfl), cap);
 }
@@ -61,56 +56,68 @@ double RosenbrockStepper::error_norm(const SlicedModel& model, const State& s, d
   return norm;
 }
 
-StepReport RosenbrockStepper::step(SlicedModel& model, State& s, const StepControl& c,
-                                   double dt_limit) {
-  StepReport r;
-  planned_before_ = planned_;
-  double dt = std::min(next_step(model, s, c), dt_limit); // evaluates f(h) into q_
-  const double cap = step_cap(model, c);
-  r.dt_stability = model.stable_step(c.cfl);
-  const double Q_tau = model.stiffest_Q_tau(); // of f(h): the same W for both stages
+bool RosenbrockStepper::try_step(SlicedModel& model, const State& s, double dt, double Q_tau,
+                                 double& factor) {
+  const double g_dt = gamma * dt;
   const std::size_t nf = q_.size();
-  auto& h = s.h;
-  for (;;) {
-    const double g_dt = gamma * dt;
-    // W k1 = f(h), as the flux p1 = (I + g dt G D)^{-1} q(h), limited so that h + dt k1 keeps
-    // above the floor.
-    std::copy(q_.begin(), q_.end(), p1_.begin());
-    model.solve_stiff_fluxes(solve_, p1_, Q_tau, g_dt);
-    keep_along_flow(model, p1_);
-    model.limit_fluxes(h, dt, p1_);
-    model.tendency(p1_, k_);
-    parallel_ranges(h.size(), [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i)
-        stage_[i] = h[i] + dt * k_[i];
-    });
-    // W k2 = f(h + dt k1) - 2 k1.
-    model.face_fluxes(stage_, 0.0, p2_);
-    for (std::size_t f = 0; f < nf; ++f)
-      p2_[f] -= 2.0 * p1_[f];
-    model.solve_stiff_fluxes(solve_, p2_, Q_tau, g_dt);
-    s.flux_evaluations += 2;
-    for (std::size_t f = 0; f < nf; ++f)
-      err_faces_[f] = 0.5 * (p1_[f] + p2_[f]);
-    const double norm = error_norm(model, s, dt);
-    const double factor = step_factor(norm);
-    if (norm <= 1.0 || dt <= 1e-12 * std::max(1.0, s.time)) {
-      const double proposed = std::min(dt * factor, cap * 2.0);
-      planned_ =
-          dt < dt_limit || planned_before_ <= 0.0 ? proposed : std::max(proposed, planned_before_);
-      break;
-    }
-    dt *= factor;
-  }
-  // h^{n+1} = h + dt (3/2 k1 + 1/2 k2) with the flux 3/2 p1 + 1/2 p2, limited to the sand.
+  const auto& h = s.h;
+  // W k1 = f(h), as the flux p1 = (I + g dt G D)^{-1} q(h), limited so that h + dt k1 keeps
+  // above the floor.
+  std::copy(q_.begin(), q_.end(), p1_.begin());
+  model.solve_stiff_fluxes(solve_, p1_, Q_tau, g_dt);
+  keep_along_flow(model, p1_);
+  model.limit_fluxes(h, dt, p1_);
+  model.tendency(p1_, k_);
+  parallel_ranges(h.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+      stage_[i] = h[i] + dt * k_[i];
+  });
+  // W k2 = f(h + dt k1) - 2 k1.
+  model.face_fluxes(stage_, 0.0, p2_);
+  for (std::size_t f = 0; f < nf; ++f)
+    p2_[f] -= 2.0 * p1_[f];
+  model.solve_stiff_fluxes(solve_, p2_, Q_tau, g_dt);
+  for (std::size_t f = 0; f < nf; ++f)
+    err_faces_[f] = 0.5 * (p1_[f] + p2_[f]);
+  const double norm = error_norm(model, s, dt);
+  factor = step_factor(norm);
+  // h^{n+1} - h = dt (3/2 k1 + 1/2 k2), from the flux 3/2 p1 + 1/2 p2 limited to the sand, into
+  // p2_ and k_; its largest change of a cell must keep within the bed-change bound.
   for (std::size_t f = 0; f < nf; ++f)
     p2_[f] = 1.5 * p1_[f] + 0.5 * p2_[f];
   keep_along_flow(model, p2_);
   model.limit_fluxes(h, dt, p2_);
+  model.tendency(p2_, k_);
+  const double change = dt * largest_magnitude(k_);
+  if (change > control_max_dh_)
+    factor = std::min(factor, 0.9 * control_max_dh_ / change);
+  return norm <= 1.0 && change <= control_max_dh_;
+}
+
+StepReport RosenbrockStepper::step(SlicedModel& model, State& s, const StepControl& c,
+                                   double dt_limit) {
+  StepReport r;
+  planned_before_ = planned_;
+  control_max_dh_ = c.max_dh;
+  double dt = std::min(next_step(model, s, c), dt_limit); // evaluates f(h) into q_
+  r.dt_stability = model.stable_step(c.cfl);
+  const double Q_tau = model.stiffest_Q_tau(); // of f(h): the same W for both stages
+  const double shortest = 1e-12 * std::max(1.0, s.time);
+  double factor = 1.0;
+  for (;;) {
+    const bool accepted = try_step(model, s, dt, Q_tau, factor);
+    s.flux_evaluations += 2;
+    if (accepted || dt * factor < shortest)
+      break;
+    dt *= factor;
+  }
+  const double proposed = std::min(dt * factor, 2.0 * step_cap(model, c));
+  planned_ =
+      dt < dt_limit || planned_before_ <= 0.0 ? proposed : std::max(proposed, planned_before_);
   const BoundaryExchange b = model.boundary_exchange(p2_);
   s.sand_in += dt * b.in;
   s.sand_out += dt * b.out;
-  model.tendency(p2_, k_);
+  auto& h = s.h;
   parallel_ranges(h.size(), [&](std::size_t b0, std::size_t e) {
     for (std::size_t i = b0; i < e; ++i)
       h[i] += dt * k_[i];
