@@ -48,12 +48,16 @@ double RosenbrockStepper::error_norm(const SlicedModel& model, const State& s, d
   model.tendency(err_faces_, k_);
   const auto floor = model.floor();
   const double rtol = settings_.relative_tolerance, atol = settings_.absolute_tolerance;
-  double norm = 0.0;
+  // The weighted root-mean-square norm of ARKODE, on the cover as the adaptive schemes have it,
+  // so that the tolerances mean the same for every scheme (summed in order: the same bits on
+  // any thread count).
+  double sum = 0.0;
   for (std::size_t i = 0; i < k_.size(); ++i) {
     const double cover = std::max(s.h[i] - floor[i], 0.0);
-    norm = std::max(norm, dt * std::abs(k_[i]) / (atol + rtol * cover));
+    const double e = dt * k_[i] / (atol + rtol * cover);
+    sum += e * e;
   }
-  return norm;
+  return std::sqrt(sum / static_cast<double>(k_.size()));
 }
 
 bool RosenbrockStepper::try_step(SlicedModel& model, const State& s, double dt, double Q_tau,
@@ -88,8 +92,10 @@ bool RosenbrockStepper::try_step(SlicedModel& model, const State& s, double dt, 
   keep_along_flow(model, p2_);
   model.limit_fluxes(h, dt, p2_);
   model.tendency(p2_, k_);
+  // The change grows about as the step: the next step, or the retry, aims a little below the
+  // bound rather than at twice the step, which would be rejected.
   const double change = dt * largest_magnitude(k_);
-  if (change > control_max_dh_)
+  if (change > 0.0)
     factor = std::min(factor, 0.9 * control_max_dh_ / change);
   return norm <= 1.0 && change <= control_max_dh_;
 }
