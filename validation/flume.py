@@ -83,10 +83,11 @@ def scene(case):
         return tomllib.load(f)
 
 
-def run_scene(dunes, scene, out, settings=(), what=None):
-    """Runs `dunes run SCENE` into `out` with the `--set` overrides `settings`; returns the wall
-    time (s). A failed run raises RuntimeError naming `what` (default: the output)."""
-    cmd = [dunes, "run", scene, "-q", "--overwrite", "-o", out]
+def run_scene(dunes, scene, out, settings=(), what=None, threads=1):
+    """Runs `dunes run SCENE` on `threads` threads into `out` with the `--set` overrides
+    `settings`; returns the wall time (s). A failed run raises RuntimeError naming `what`
+    (default: the output)."""
+    cmd = [dunes, "run", scene, "-q", "--overwrite", "-o", out, "--threads", str(threads)]
     for setting in settings:
         cmd += ["--set", setting]
     start = time.monotonic()

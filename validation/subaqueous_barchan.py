@@ -14,7 +14,7 @@ The table: T_dev/t_c, T_rev/t_c and T_rev/T_dev of the 2D dune, of the central s
 the horns, and the cost of each fidelity.
 
 Usage: /usr/bin/python3 validation/subaqueous_barchan.py [--fidelities 2d,sliced,full]
-           [--dunes PATH] [--skip-runs]
+           [--dunes PATH] [--threads N] [--skip-runs]
 """
 import argparse
 import math
@@ -40,10 +40,10 @@ RUNS = {"2d": (SCENE_2D, []), "sliced": (SCENE_3D, []),
         "full": (SCENE_3D, ["slices.shear=full"])}
 
 
-def run(dunes, name):
+def run(dunes, name, threads):
     scene, overrides = RUNS[name]
     out = os.path.join(OUT_DIR, f"{name}.nc")
-    wall = flume.run_scene(dunes, scene, out, overrides, name)
+    wall = flume.run_scene(dunes, scene, out, overrides, name, threads)
     with open(out + ".wall", "w") as f:
         f.write(f"{wall:.1f}\n")
     return wall
@@ -183,13 +183,15 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fidelities", default="2d,sliced,full")
     ap.add_argument("--dunes", default=flume.DEFAULT_DUNES)
+    ap.add_argument("--threads", type=int, default=1,
+                    help="threads within each run (the wall times of the table are of one)")
     ap.add_argument("--skip-runs", action="store_true")
     a = ap.parse_args(argv)
     names = a.fidelities.split(",")
     os.makedirs(OUT_DIR, exist_ok=True)
     if not a.skip_runs:
         for name in names:
-            print(f"{name}: {run(a.dunes, name):.0f} s", flush=True)
+            print(f"{name}: {run(a.dunes, name, a.threads):.0f} s", flush=True)
     results = {n: phase_numbers(os.path.join(OUT_DIR, f"{n}.nc")) for n in names
                if os.path.exists(os.path.join(OUT_DIR, f"{n}.nc"))}
     figure(results)
