@@ -105,8 +105,40 @@ def phase_numbers(path):
                               "horn": ds["horn_length_over_Ldrag"][recs] if sliced else None,
                               "Z_over_L": ds["Z_over_L"][recs],
                               "Lstoss_over_L": ds["Lstoss_over_L"][recs]}}
+            row["at_T"], row["at_end"] = (shape_at(ds, k, recs, time, sliced)
+                                          for time in (a("start") + row["T"], float(t[-1])))
+            row["longest_horn"] = (longest_horn(ds, k, recs, a("start") + row["T"])
+                                   if sliced else (math.nan, math.nan))
             out.append(row)
     return out
+
+
+def since_start(ds, k_phase, k):
+    """Time of record k since phase k_phase began, over the phase's t_c."""
+    return ((float(ds["time"][k]) - flume.phase_value(ds, k_phase, "start"))
+            / flume.phase_value(ds, k_phase, "t_c"))
+
+
+def shape_at(ds, k_phase, records, time, sliced):
+    """(time since phase k_phase began over its t_c, Z/L, horn length over L_drag) of its record
+    nearest `time` (s): where the central slice and the horns stand at T and at the end."""
+    if not math.isfinite(time):
+        return math.nan, math.nan, math.nan
+    k = records[int(np.argmin(np.abs(ds["time"][records] - time)))]
+    horn = float(ds["horn_length_over_Ldrag"][k]) if sliced else math.nan
+    return since_start(ds, k_phase, k), float(ds["Z_over_L"][k]), horn
+
+
+def longest_horn(ds, k_phase, records, time):
+    """(time since phase k_phase began over its t_c, horn length over L_drag) of its record with
+    the longest horn from `time` (s, the end of its development) on: whether the horns still
+    grow after it."""
+    later = records[ds["time"][records] >= time] if math.isfinite(time) else []
+    if len(later) == 0:
+        return math.nan, math.nan
+    horn = ds["horn_length_over_Ldrag"][later]
+    k = later[int(np.argmax(horn))]
+    return since_start(ds, k_phase, k), float(horn.max())
 
 
 COLOURS = {"2d": "C0", "sliced": "C1", "full": "C2"}
@@ -174,6 +206,15 @@ def section(results, command):
             lines.append("| " + " | ".join(fmt(v) for v in (
                 name, p["phase"], p["t_c"], p["Z_over_L"], p["Lstoss_over_L"],
                 p["never_eroded"], p["loss_per_tc"])) + " |")
+    lines += ["", "Where the central slice and the horns stand at T and at the phase's end (the "
+              "record nearest each), and the longest horn from T on:", "",
+              "| fidelity | phase | at T: t/t_c | Z/L | horn / L_drag | at the end: t/t_c | Z/L | "
+              "horn / L_drag | longest horn after T: t/t_c | horn / L_drag |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    for name, phases in results.items():
+        for p in phases:
+            lines.append("| " + " | ".join(fmt(v) for v in (
+                name, p["phase"], *p["at_T"], *p["at_end"], *p["longest_horn"])) + " |")
     lines.append("\n![series](figures/subaqueous_series.png)\n")
     with open(SECTION, "w") as f:
         f.write("\n".join(lines) + "\n")
