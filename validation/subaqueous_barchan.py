@@ -19,6 +19,7 @@ Usage: /usr/bin/python3 validation/subaqueous_barchan.py [--fidelities 2d,sliced
 import argparse
 import math
 import os
+import re
 import sys
 
 import matplotlib
@@ -55,6 +56,13 @@ def wall_of(name):
             return float(f.read())
     except (OSError, ValueError):
         return math.nan
+
+
+def commit_of(name):
+    """The commit of the dunes that wrote a run's output (its `source` attribute)."""
+    with netCDF4.Dataset(os.path.join(OUT_DIR, f"{name}.nc")) as ds:
+        found = re.search(r"commit (\w+)", getattr(ds, "source", ""))
+    return found.group(1) if found else "?"
 
 
 def old_horns_gone(ds, k_phase, records):
@@ -174,26 +182,30 @@ def fmt(v):
 
 
 def section(results, command):
+    reading = written_reading()
     lines = ["## 11. The subaqueous barchan and its 2D counterpart\n",
              f"Scenes: `{os.path.relpath(SCENE_3D, flume.ROOT)}` (sliced and full 3D) and "
              f"`{os.path.relpath(SCENE_2D, flume.ROOT)}` (2D); `dunes compare "
              f"{os.path.relpath(SCENE_2D, flume.ROOT)} {os.path.relpath(SCENE_3D, flume.ROOT)}` "
              "runs the same three. T over the phase's t_c (of the 2D dune or the central slice: "
-             "physics.md §8.3), from the horn length for the 3D runs; the old horns are gone "
-             "when neither reaches beyond the central slice's old lee toe; sand loss per t_c as "
-             "a fraction of the sand at the phase's start.\n",
+             "physics.md §8.3), from the horn length for the 3D runs; T_rev/T_dev of the times "
+             "in s, and of the times over each phase's own t_c (the ratio of section 12); the old "
+             "horns are gone when neither reaches beyond the central slice's old lee toe; sand "
+             "loss per t_c as a fraction of the sand at the phase's start.\n",
              f"Reproduce: `{command}`\n",
-             "| fidelity | T_dev/t_c | T_rev/t_c | T_rev/T_dev | horns: T_dev/t_c | T_rev/t_c | "
-             "T_rev/T_dev | old horns gone (t_c) | wall (s) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| fidelity | T_dev/t_c | T_rev/t_c | T_rev/T_dev (s/s) | (T_rev/t_c)/(T_dev/t_c) | "
+             "horns: T_dev/t_c | T_rev/t_c | T_rev/T_dev | old horns gone (t_c) | wall (s) | "
+             "dunes commit |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, phases in results.items():
         if len(phases) < 2:
             continue
         d, r = phases[0], phases[1]
         lines.append("| " + " | ".join(fmt(v) for v in (
             name, d["T"] / d["t_c"], r["T"] / r["t_c"], r["T"] / d["T"],
+            (r["T"] / r["t_c"]) / (d["T"] / d["t_c"]),
             d["T_horns"] / d["t_c"], r["T_horns"] / r["t_c"], r["T_horns"] / d["T_horns"],
-            r["horns_gone"] / r["t_c"], wall_of(name))) + " |")
+            r["horns_gone"] / r["t_c"], wall_of(name), commit_of(name))) + " |")
     unfinished = [name for name, phases in results.items() if len(phases) < 2]
     if unfinished:
         lines += ["", "Not in the table: " + ", ".join(unfinished) + " (its output held only "
@@ -217,7 +229,22 @@ def section(results, command):
                 name, p["phase"], *p["at_T"], *p["at_end"], *p["longest_horn"])) + " |")
     lines.append("\n![series](figures/subaqueous_series.png)\n")
     with open(SECTION, "w") as f:
-        f.write("\n".join(lines) + "\n")
+        f.write("\n".join(lines) + "\n" + reading)
+
+
+READING = "### What the runs show"
+
+
+def written_reading():
+    """The section's reading of the runs, written by hand from READING on: kept when the tables
+    are written anew, to be read again against them."""
+    try:
+        with open(SECTION) as f:
+            text = f.read()
+    except OSError:
+        return ""
+    at = text.find(READING)
+    return "\n" + text[at:] if at >= 0 else ""
 
 
 def main(argv=None):
@@ -236,7 +263,8 @@ def main(argv=None):
     results = {n: phase_numbers(os.path.join(OUT_DIR, f"{n}.nc")) for n in names
                if os.path.exists(os.path.join(OUT_DIR, f"{n}.nc"))}
     figure(results)
-    section(results, "/usr/bin/python3 validation/subaqueous_barchan.py " + " ".join(sys.argv[1:]))
+    section(results, "/usr/bin/python3 validation/subaqueous_barchan.py "
+            f"--fidelities {','.join(results)} --threads {a.threads}")
     print(open(SECTION).read())
 
 
