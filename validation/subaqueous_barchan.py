@@ -14,11 +14,12 @@ The table: T_dev/t_c, T_rev/t_c and T_rev/T_dev of the 2D dune, of the central s
 the horns, and the cost of each fidelity.
 
 Usage: /usr/bin/python3 validation/subaqueous_barchan.py [--fidelities 2d,sliced,full]
-           [--dunes PATH] [--skip-runs]
+           [--dunes PATH] [--threads N] [--skip-runs]
 """
 import argparse
 import math
 import os
+import re
 import sys
 
 import matplotlib
@@ -40,10 +41,10 @@ RUNS = {"2d": (SCENE_2D, []), "sliced": (SCENE_3D, []),
         "full": (SCENE_3D, ["slices.shear=full"])}
 
 
-def run(dunes, name):
+def run(dunes, name, threads):
     scene, overrides = RUNS[name]
     out = os.path.join(OUT_DIR, f"{name}.nc")
-    wall = flume.run_scene(dunes, scene, out, overrides, name)
+    wall = flume.run_scene(dunes, scene, out, overrides, name, threads)
     with open(out + ".wall", "w") as f:
         f.write(f"{wall:.1f}\n")
     return wall
@@ -55,6 +56,13 @@ def wall_of(name):
             return float(f.read())
     except (OSError, ValueError):
         return math.nan
+
+
+def commit_of(name):
+    """The commit of the dunes that wrote a run's output (its `source` attribute)."""
+    with netCDF4.Dataset(os.path.join(OUT_DIR, f"{name}.nc")) as ds:
+        found = re.search(r"commit (\w+)", getattr(ds, "source", ""))
+    return found.group(1) if found else "?"
 
 
 def old_horns_gone(ds, k_phase, records):
@@ -105,8 +113,40 @@ def phase_numbers(path):
                               "horn": ds["horn_length_over_Ldrag"][recs] if sliced else None,
                               "Z_over_L": ds["Z_over_L"][recs],
                               "Lstoss_over_L": ds["Lstoss_over_L"][recs]}}
+            row["at_T"], row["at_end"] = (shape_at(ds, k, recs, time, sliced)
+                                          for time in (a("start") + row["T"], float(t[-1])))
+            row["longest_horn"] = (longest_horn(ds, k, recs, a("start") + row["T"])
+                                   if sliced else (math.nan, math.nan))
             out.append(row)
     return out
+
+
+def since_start(ds, k_phase, k):
+    """Time of record k since phase k_phase began, over the phase's t_c."""
+    return ((float(ds["time"][k]) - flume.phase_value(ds, k_phase, "start"))
+            / flume.phase_value(ds, k_phase, "t_c"))
+
+
+def shape_at(ds, k_phase, records, time, sliced):
+    """(time since phase k_phase began over its t_c, Z/L, horn length over L_drag) of its record
+    nearest `time` (s): where the central slice and the horns stand at T and at the end."""
+    if not math.isfinite(time):
+        return math.nan, math.nan, math.nan
+    k = records[int(np.argmin(np.abs(ds["time"][records] - time)))]
+    horn = float(ds["horn_length_over_Ldrag"][k]) if sliced else math.nan
+    return since_start(ds, k_phase, k), float(ds["Z_over_L"][k]), horn
+
+
+def longest_horn(ds, k_phase, records, time):
+    """(time since phase k_phase began over its t_c, horn length over L_drag) of its record with
+    the longest horn from `time` (s, the end of its development) on: whether the horns still
+    grow after it."""
+    later = records[ds["time"][records] >= time] if math.isfinite(time) else []
+    if len(later) == 0:
+        return math.nan, math.nan
+    horn = ds["horn_length_over_Ldrag"][later]
+    k = later[int(np.argmax(horn))]
+    return since_start(ds, k_phase, k), float(horn.max())
 
 
 COLOURS = {"2d": "C0", "sliced": "C1", "full": "C2"}
@@ -142,26 +182,30 @@ def fmt(v):
 
 
 def section(results, command):
+    reading = written_reading()
     lines = ["## 11. The subaqueous barchan and its 2D counterpart\n",
              f"Scenes: `{os.path.relpath(SCENE_3D, flume.ROOT)}` (sliced and full 3D) and "
              f"`{os.path.relpath(SCENE_2D, flume.ROOT)}` (2D); `dunes compare "
              f"{os.path.relpath(SCENE_2D, flume.ROOT)} {os.path.relpath(SCENE_3D, flume.ROOT)}` "
              "runs the same three. T over the phase's t_c (of the 2D dune or the central slice: "
-             "physics.md §8.3), from the horn length for the 3D runs; the old horns are gone "
-             "when neither reaches beyond the central slice's old lee toe; sand loss per t_c as "
-             "a fraction of the sand at the phase's start.\n",
+             "physics.md §8.3), from the horn length for the 3D runs; T_rev/T_dev of the times "
+             "in s, and of the times over each phase's own t_c (the ratio of section 12); the old "
+             "horns are gone when neither reaches beyond the central slice's old lee toe; sand "
+             "loss per t_c as a fraction of the sand at the phase's start.\n",
              f"Reproduce: `{command}`\n",
-             "| fidelity | T_dev/t_c | T_rev/t_c | T_rev/T_dev | horns: T_dev/t_c | T_rev/t_c | "
-             "T_rev/T_dev | old horns gone (t_c) | wall (s) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| fidelity | T_dev/t_c | T_rev/t_c | T_rev/T_dev (s/s) | (T_rev/t_c)/(T_dev/t_c) | "
+             "horns: T_dev/t_c | T_rev/t_c | T_rev/T_dev | old horns gone (t_c) | wall (s) | "
+             "dunes commit |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, phases in results.items():
         if len(phases) < 2:
             continue
         d, r = phases[0], phases[1]
         lines.append("| " + " | ".join(fmt(v) for v in (
             name, d["T"] / d["t_c"], r["T"] / r["t_c"], r["T"] / d["T"],
+            (r["T"] / r["t_c"]) / (d["T"] / d["t_c"]),
             d["T_horns"] / d["t_c"], r["T_horns"] / r["t_c"], r["T_horns"] / d["T_horns"],
-            r["horns_gone"] / r["t_c"], wall_of(name))) + " |")
+            r["horns_gone"] / r["t_c"], wall_of(name), commit_of(name))) + " |")
     unfinished = [name for name, phases in results.items() if len(phases) < 2]
     if unfinished:
         lines += ["", "Not in the table: " + ", ".join(unfinished) + " (its output held only "
@@ -174,26 +218,53 @@ def section(results, command):
             lines.append("| " + " | ".join(fmt(v) for v in (
                 name, p["phase"], p["t_c"], p["Z_over_L"], p["Lstoss_over_L"],
                 p["never_eroded"], p["loss_per_tc"])) + " |")
+    lines += ["", "Where the central slice and the horns stand at T and at the phase's end (the "
+              "record nearest each), and the longest horn from T on:", "",
+              "| fidelity | phase | at T: t/t_c | Z/L | horn / L_drag | at the end: t/t_c | Z/L | "
+              "horn / L_drag | longest horn after T: t/t_c | horn / L_drag |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    for name, phases in results.items():
+        for p in phases:
+            lines.append("| " + " | ".join(fmt(v) for v in (
+                name, p["phase"], *p["at_T"], *p["at_end"], *p["longest_horn"])) + " |")
     lines.append("\n![series](figures/subaqueous_series.png)\n")
     with open(SECTION, "w") as f:
-        f.write("\n".join(lines) + "\n")
+        f.write("\n".join(lines) + "\n" + reading)
+
+
+READING = "### What the runs show"
+
+
+def written_reading():
+    """The section's reading of the runs, written by hand from READING on: kept when the tables
+    are written anew, to be read again against them."""
+    try:
+        with open(SECTION) as f:
+            text = f.read()
+    except OSError:
+        return ""
+    at = text.find(READING)
+    return "\n" + text[at:] if at >= 0 else ""
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fidelities", default="2d,sliced,full")
     ap.add_argument("--dunes", default=flume.DEFAULT_DUNES)
+    ap.add_argument("--threads", type=int, default=1,
+                    help="threads within each run (the wall times of the table are of one)")
     ap.add_argument("--skip-runs", action="store_true")
     a = ap.parse_args(argv)
     names = a.fidelities.split(",")
     os.makedirs(OUT_DIR, exist_ok=True)
     if not a.skip_runs:
         for name in names:
-            print(f"{name}: {run(a.dunes, name):.0f} s", flush=True)
+            print(f"{name}: {run(a.dunes, name, a.threads):.0f} s", flush=True)
     results = {n: phase_numbers(os.path.join(OUT_DIR, f"{n}.nc")) for n in names
                if os.path.exists(os.path.join(OUT_DIR, f"{n}.nc"))}
     figure(results)
-    section(results, "/usr/bin/python3 validation/subaqueous_barchan.py " + " ".join(sys.argv[1:]))
+    section(results, "/usr/bin/python3 validation/subaqueous_barchan.py "
+            f"--fidelities {','.join(results)} --threads {a.threads}")
     print(open(SECTION).read())
 
 
