@@ -61,6 +61,7 @@ INTEGRATORS = {  # label -> --set overrides
                  "time.absolute_tolerance=1", "time.max_dh_repose_fraction=1"],
     "ros2 1e-3": ['time.integrator="ros2"', "time.relative_tolerance=1e-3",
                   "time.absolute_tolerance=1e-5", "time.max_dh_repose_fraction=1"],
+    "ros2 defaults": ['time.integrator="ros2"'],  # 1e-4, 1e-6 m, f = 0.25
 }
 BARCHAN_SCENE = os.path.join(ROOT, "configs", "barchan", "aeolian_gaussian_hill.toml")
 ALL = list(INTEGRATORS)
