@@ -64,7 +64,9 @@ INTEGRATORS = {  # label -> --set overrides
     "ros2 defaults": ['time.integrator="ros2"'],  # 1e-4, 1e-6 m, f = 0.25
 }
 BARCHAN_SCENE = os.path.join(ROOT, "configs", "barchan", "aeolian_gaussian_hill.toml")
-ALL = list(INTEGRATORS)
+# What a scene runs by default: the explicit schemes and ROS2 at f = 0.5 (on the flume's front);
+# the other ROS2 settings with --integrators.
+ALL = [label for label in INTEGRATORS if not label.startswith("ros2")] + ["ros2 f 0.5"]
 SCENES = {
     # reference (label, nx, overrides), default grid, presets by nx, and the integrators run
     # at a resolution (`at`: where not all of them are)

@@ -23,7 +23,7 @@ PY
 }
 trade="/usr/bin/python3 $src/bench/accuracy_trade.py --dunes $dunes"
 $trade --scene flume --nx 512 --reference-nx 1024 --out "$dir/flume" -j 2 >"$dir/flume.txt"
-check "$dir/flume" 5
+check "$dir/flume" 6
 $trade --scene barchan --nx 24 --reference-nx 32 --out "$dir/barchan" -j 2 >"$dir/barchan.txt"
 check "$dir/barchan" 2
 before=$(stat -c %Y "$dir/barchan/reference_nx32.nc")
