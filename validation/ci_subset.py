@@ -14,6 +14,8 @@ The tolerances and why they are what they are: validation/README.md. Exit status
 fails. About 1 minute of CPU (ctest entry `validation_flume_ci`).
 
 Usage: /usr/bin/python3 validation/ci_subset.py [--dunes PATH] [--out DIR] [-j 2]
+           [--set section.key=value ...]
+--set passes overrides to every run (the same checks for another integrator, for instance).
 """
 import argparse
 import collections
@@ -106,8 +108,12 @@ def main():
     ap.add_argument("--dunes", default=flume.DEFAULT_DUNES, help="the dunes executable")
     ap.add_argument("--out", default=os.path.join(flume.ROOT, "out", f"flume_ci_nx{CI_NX}"))
     ap.add_argument("-j", type=int, default=2)
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="an override for every run (repeatable)")
     args = ap.parse_args()
-    rows = flume.run_campaign(HEAPS + REVERSALS, CI_NX, args.out, args.j, args.dunes)
+    overrides = tuple(args.set)
+    rows = flume.run_campaign(HEAPS + REVERSALS, CI_NX, args.out, args.j, args.dunes,
+                              (lambda case: overrides) if overrides else None)
     flume.write_table(rows, os.path.join(args.out, "summary.csv"))
     results = checks(rows, flume.read_table(REFERENCE_TABLE))
     for c in results:
