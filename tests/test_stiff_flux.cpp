@@ -1,6 +1,6 @@
 // The linearly implicit flux solve of a Rosenbrock-W stage (physics/stiff_flux.hpp): a Fourier
-// mode of the face fluxes is divided by 1 + i g dt omega_d(k), a uniform flux stays uniform, and
-// every row is solved as it would be alone.
+// mode of the face fluxes is divided by 1 + i g dt omega_d(k), a uniform flux stays uniform, an
+// open bed keeps its influx, and every row is solved as it would be alone.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -62,6 +62,16 @@ TEST(StiffFlux, AUniformFluxStaysUniformOnARingAndOnAnOpenBed) {
     for (double f : q)
       EXPECT_NEAR(f, 2.5e-5, 1e-18) << (periodic ? "ring" : "open");
   }
+}
+
+TEST(StiffFlux, AnOpenBedKeepsTheInfluxOfItsUpwindFace) {
+  StiffFluxSolve solve(40, 1, 0.002, false);
+  solve.set_bed(unit_bed, beta);
+  std::vector<double> q = mode_faces(40, 0.002, 3, 0.2), before = q;
+  q[0] = before[0] = 0.5;
+  solve.solve(q, Q_tau, g_dt);
+  EXPECT_EQ(q[0], 0.5);
+  EXPECT_GT(std::abs(q[20] - before[20]), 1e-3); // the rest is solved
 }
 
 TEST(StiffFlux, AZeroStepLeavesTheFluxesAsTheyAre) {

@@ -74,7 +74,8 @@ void StiffFluxSolve::solve_chunk(std::size_t chunk, std::span<double> faces, dou
   for (std::size_t r = 0; r < count; ++r) {
     double* row = faces.data() + (first + r) * (nx_ + 1);
     const double* in = real + (first + r) * n_fft_;
-    std::copy(in, in + nx_, row);
+    // An open bed's upwind face carries the flux that enters (the scene's influx): it stays.
+    std::copy(in + (periodic_ ? 0 : 1), in + nx_, row + (periodic_ ? 0 : 1));
     row[nx_] = periodic_ ? row[0] : in[nx_];
   }
 }

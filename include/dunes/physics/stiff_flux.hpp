@@ -10,7 +10,8 @@
 //
 // A ring transforms its nx faces as they are (face nx is face 0). An open domain's nx + 1 faces
 // are extended evenly about both ends to a period of 2 nx, so that a uniform flux stays uniform
-// (omega_d(0) = 0) and no jump is made at the boundary faces.
+// (omega_d(0) = 0) and no jump is made at the boundary faces; the upwind face keeps its flux, the
+// influx the scene prescribes.
 #include <complex>
 #include <cstddef>
 #include <span>
