@@ -752,6 +752,38 @@ TEST(Cli, AnAddressSpaceLimitGivesAFinishedRunOrAClearRefusalNeverACrash) {
   EXPECT_GT(refused, 0);
 }
 
+TEST(Cli, ACompareThatCouldNotFitItsFullRunIsRefusedBeforeItsFirstRun) {
+  if (sanitized())
+    GTEST_SKIP() << "a sanitized build cannot run under ulimit -v";
+  const fs::path two = write_scene("fits_2d.toml", tiny);
+  const fs::path three = write_scene("wide_3d.toml", wide_bed);
+  const fs::path dir = scratch() / "compare_memory";
+  const std::string args =
+      "compare " + two.string() + " " + three.string() + " --fidelities 2d,full -o " + dir.string();
+  // A limit the profile's run fits under (what its refusal asks for) but the full run does not.
+  int limit = 0;
+  for (int tried : {70, 85, 100}) { // below some limit the loader cannot map the libraries (127)
+    fs::remove_all(dir);
+    const auto tight = run_under_limit(tried, args);
+    if (tight.status == 127)
+      continue;
+    ASSERT_EQ(tight.status, 3) << tried << " MB: " << tight.output;
+    limit = tight.output.find("for a profile run") != std::string::npos
+                ? megabytes_needed(tight.output) + 2
+                : tried;
+    break;
+  }
+  ASSERT_GT(limit, 0) << "no limit let the program load";
+  fs::remove_all(dir);
+  const auto r = run_under_limit(limit, args);
+  EXPECT_EQ(r.status, 3) << limit << " MB: " << r.output;
+  EXPECT_NE(r.output.find("dunes: the run failed: not enough memory for a full 3D run of "
+                          "55296 cells ("),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "2D_profile.nc")) << "the 2D run ran before the refusal";
+}
+
 TEST(Cli, ARunGivenTheMemoryItsRefusalAskedForFinishes) {
   if (sanitized())
     GTEST_SKIP() << "a sanitized build cannot run under ulimit -v";

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <vector>
 
+#include "dunes/app/memory_budget.hpp"
 #include "dunes/app/run.hpp"
 
 namespace dunes::cli {
@@ -59,10 +61,9 @@ int run_compare_command(const CompareCommand& c, const std::string& command_line
       if (std::filesystem::exists(output_of(c, fidelity)))
         throw SceneError(output_of(c, fidelity) +
                          ": an output of an earlier compare is there; --overwrite replaces it");
-  std::filesystem::create_directories(c.dir);
-  std::printf("%-11s %10s %10s %12s %15s %15s %15s %8s %10s %12s\n", "fidelity", "T_dev/t_c",
-              "T_rev/t_c", "T_rev/T_dev", "horns T_dev/tc", "horns T_rev/tc", "horns rev/dev",
-              "cells", "steps", "wall (s)");
+  // Every run's scene and memory before the first runs, so that a compare that could not finish
+  // (a bad key of a later scene, too little memory for its full 3D run) writes nothing.
+  std::vector<Scene> scenes;
   for (const std::string& fidelity : c.fidelities) {
     const bool flat = fidelity == "2d";
     std::vector<std::string> set = c.overrides;
@@ -70,7 +71,17 @@ int run_compare_command(const CompareCommand& c, const std::string& command_line
       set.insert(set.end(), c.overrides_3d.begin(), c.overrides_3d.end());
       set.push_back(fidelity == "full" ? "slices.shear=full" : "slices.shear=slices");
     }
-    const Scene scene = load_scene(flat ? c.scene_2d : c.scene_3d, set);
+    scenes.push_back(load_scene(flat ? c.scene_2d : c.scene_3d, set));
+    require_memory(memory_budget(scenes.back().params.model, c.threads));
+  }
+  std::filesystem::create_directories(c.dir);
+  std::printf("%-11s %10s %10s %12s %15s %15s %15s %8s %10s %12s\n", "fidelity", "T_dev/t_c",
+              "T_rev/t_c", "T_rev/T_dev", "horns T_dev/tc", "horns T_rev/tc", "horns rev/dev",
+              "cells", "steps", "wall (s)");
+  for (std::size_t k = 0; k < c.fidelities.size(); ++k) {
+    const std::string& fidelity = c.fidelities[k];
+    const bool flat = fidelity == "2d";
+    const Scene& scene = scenes[k];
     RunOptions options{output_of(c, fidelity), c.overwrite, command_line, true};
     options.progress_label = label_of(fidelity); // on stderr, the table on stdout
     const RunSummary s = run_scene(scene, options);
