@@ -172,6 +172,12 @@ struct BmiDunes::Running {
     return std::make_unique<SceneRun>(s, options);
   }
   static Own own_of(const Scene& s) {
+    if (s.params.model.flow.spin_up_time > 0.0) // its relaxation runs from phase to phase
+      throw SceneError(s.source +
+                       ": [flow] spin_up_time = " + number(s.params.model.flow.spin_up_time) +
+                       " s: a flow history follows the scene's [[flow.phase]] schedule; without "
+                       "one the driver sets u* at every update (remove the key, or add a "
+                       "schedule)");
     InitialBed b = initial_bed(s);
     Own o;
     o.model = std::make_unique<SlicedModel>(s.params.model, b.floor);

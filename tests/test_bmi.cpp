@@ -610,3 +610,17 @@ TEST(BmiUnknownNames, AreRefusedWithTheValidOnes) {
   EXPECT_EQ(fresh.GetVarUnits(bed), "m");
   EXPECT_THROW(fresh.GetVarNbytes(bed), std::logic_error);
 }
+
+TEST(BmiControl, AFlowHistoryWithoutAScheduleIsRefusedWithTheKey) {
+  // Without a schedule the driver sets the flow; a spin-up time would have no phases to follow.
+  BmiDunes m;
+  std::string message = "(nothing thrown)";
+  try {
+    m.InitializeScene(scene({"flow.spin_up_time=4.7"}));
+    m.Update();
+  } catch (const std::exception& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("spin_up_time"), std::string::npos) << message;
+  EXPECT_NE(message.find("[[flow.phase]]"), std::string::npos) << message;
+}
