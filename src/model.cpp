@@ -341,6 +341,10 @@ double SlicedModel::explicit_remainder_step(double fraction) const {
   return fraction / radius;
 }
 
+void SlicedModel::keep_along_flow(std::span<double> q) const {
+  dunes::keep_along_flow(q.first(ny_ * (grid_.nx + 1)), flow_.direction);
+}
+
 void SlicedModel::solve_stiff_fluxes(StiffFluxSolve& solve, std::span<double> q, double Q_tau,
                                      double g_dt) const {
   if (flow_.direction == 0 || flow_.u_star <= 0.0)

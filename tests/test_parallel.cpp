@@ -76,8 +76,8 @@ Outcome run(const Case& c, int threads, bool implicit = false) {
   s.h = cone(c);
   const StepControl control;
   for (int k = 0; k < 25; ++k) {
-    if (implicit)
-      implicit_stepper.plan_step(4.0 * stepper.next_step(model, s, control));
+    if (implicit) // four times the explicit scheme's step from this bed
+      implicit_stepper.plan_step(4.0 * explicit_stepper.next_step(model, s, control));
     stepper.step(model, s, control, 1e9);
   }
   return {s.h, model.fields().tau, model.fields().q};

@@ -326,7 +326,8 @@ std::vector<ParamSpec> build_table() {
     choice("time", "integrator", integrator_names,
            "time stepping: SSP-RK3 at time.cfl of its stability limit, an adaptive embedded "
            "Runge-Kutta pair with error control (orders 2(1), 3(2), 5(4)), or the linearly "
-           "implicit Rosenbrock-W scheme ROS2 with error control, free of the fast-wave limit",
+           "implicit Rosenbrock-W scheme ROS2 with error control, free of the streamwise fast-wave "
+           "limit",
            "§10.4, §10.8",
            [](SceneParams& p) -> Integrator& { return p.time.integrator; }),
     real("time", "relative_tolerance", "1", {1e-12, 1.0, false, true},

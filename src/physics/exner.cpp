@@ -54,6 +54,15 @@ std::size_t settle_ring(std::span<double> q, std::span<const double> cover, doub
 
 } // namespace
 
+void keep_along_flow(std::span<double> q, int direction) {
+  if (direction > 0)
+    for (double& f : q)
+      f = std::max(f, 0.0);
+  else if (direction < 0)
+    for (double& f : q)
+      f = std::min(f, 0.0);
+}
+
 std::size_t limit_to_sand_cover(std::span<double> q, std::span<const double> cover, double dx,
                                 double dt, bool periodic) {
   return limit_rows_to_sand_cover(q, cover, cover.size(), dx, dt, periodic);

@@ -35,7 +35,8 @@ public:
   static constexpr double gamma = 1.7071067811865475; // 1 + 1/sqrt(2)
 
 private:
-  // The caps on the step: the explicit remainder's limit and time.max_dt.
+  // The caps on the step: the explicit remainder's limit and time.max_dt, after the evaluation
+  // of the step's start.
   double step_cap(const SlicedModel& model, const StepControl& control) const;
   // One attempt of length dt from s with f(s.h) in q_: the step's flux in p2_ and its tendency
   // in k_, and whether it passes; `factor` is what to multiply the step by (next or on retry).
@@ -46,6 +47,7 @@ private:
   AdaptiveSettings settings_;
   StiffFluxSolve solve_;
   double control_max_dh_ = 0.0; // the bed-change bound of the step in hand (m)
+  int direction_ = 0;           // of the flow the plan is for (a new one starts anew)
   double planned_ = 0.0;        // the step the error control proposes next (s); 0: none yet
   double planned_before_ = 0.0; // before the last step
   std::vector<double> p1_, p2_, err_faces_, stage_, k_;

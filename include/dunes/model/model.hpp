@@ -94,8 +94,8 @@ public:
   // physics/transverse.hpp).
   double stable_step(double fraction) const;
   // The step limit (s) of what a linearly implicit step leaves explicit (physics.md §10.8): the
-  // transverse diffusion and the full closure's flux across slices, at `fraction` of the reach
-  // of the two-stage scheme along the negative real axis; infinite for a profile.
+  // transverse diffusion and the full closure's flux across slices, at `fraction` of a reach of
+  // 1 (half that of the two-stage scheme along the negative real axis); infinite for a profile.
   double explicit_remainder_step(double fraction) const;
   // tau0 times the largest dq_s/dtau over the stresses of the last evaluation (m^2/s): the Q_tau
   // of the stiffest streamwise response, which the stability limit and the implicit solve use.
@@ -105,6 +105,8 @@ public:
   // at its start) and g_dt (s).
   void solve_stiff_fluxes(StiffFluxSolve& solve, std::span<double> q, double Q_tau,
                           double g_dt) const;
+  // Sets the x-face fluxes of q that point against the flow to zero (physics/exner.hpp).
+  void keep_along_flow(std::span<double> q) const;
 
   const FluxFields& fields() const { return fields_; }
   const Scales& scales() const { return scales_; }

@@ -15,6 +15,12 @@ void exner_tendency(std::span<const double> q, double dx, std::span<double> dhdt
 std::size_t limit_to_sand_cover(std::span<double> q, std::span<const double> cover, double dx,
                                 double dt, bool periodic);
 
+// Sand moves with the flow: the x-face fluxes of a flow in `direction` (+1 or -1) that point
+// against it are set to zero (physics.md §10.8: the implicit solve of a Rosenbrock stage, whose
+// kernel is not positive, can leave such fluxes at the foot of a steep change, and the limiter
+// above watches only the downstream face of a cell). A stopped flow (0) leaves them as they are.
+void keep_along_flow(std::span<double> q, int direction);
+
 // The same for the rows of a sliced bed (faces nx + 1 per row, cells nx per row), each row
 // limited exactly as limit_to_sand_cover would; rows are swept several at a time.
 std::size_t limit_rows_to_sand_cover(std::span<double> q, std::span<const double> cover,

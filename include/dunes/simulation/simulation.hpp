@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "dunes/integrators/adaptive.hpp"
-#include "dunes/integrators/rosenbrock.hpp"
 #include "dunes/integrators/explicit.hpp"
+#include "dunes/integrators/rosenbrock.hpp"
 #include "dunes/model/model.hpp"
 
 namespace dunes {

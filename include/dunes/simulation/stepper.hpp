@@ -36,9 +36,11 @@ public:
   virtual ~Stepper() = default;
   virtual StepReport step(SlicedModel& model, State& state, const StepControl& control,
                           double dt_limit) = 0;
-  // The length (s) of the next step() from `state` unless the caller's limit comes first: the
-  // allowed_step of the bed's fluxes, which it evaluates (so the model's fields are then the
-  // bed's). SSP-RK3 takes exactly this long; the adaptive schemes' error control keeps below it.
+  // The length (s) of the next step() from `state` unless the caller's limit comes first, from
+  // an evaluation of the bed's fluxes (so the model's fields are then the bed's): the
+  // allowed_step, which SSP-RK3 takes exactly and the adaptive schemes' error control keeps
+  // below; ROS2 overrides it with the step its control plans, within its caps (a retry can
+  // still shorten it).
   virtual double next_step(SlicedModel& model, const State& state, const StepControl& control);
   // Saves or loads what the scheme carries from one step to the next beyond the State, so that a
   // restart continues exactly (nothing for a scheme without memory).

@@ -1,9 +1,9 @@
-// V11 of physics.md §11: the linearly implicit Rosenbrock-W step ROS2 (integrators/rosenbrock.hpp,
+// V12 of physics.md §11: the linearly implicit Rosenbrock-W step ROS2 (integrators/rosenbrock.hpp,
 // §10.8). One step of a small sinusoid on a flat bed amplifies it by the scheme's factor R(z) at
 // z = -i omega_d dt (the discrete dispersion relation of §6.3 through the scheme), stably far
 // beyond the explicit limit; the step is of second order on a smooth bed; sand is conserved and
 // the floor holds at steps many times the explicit limit; a reversed run is the mirror image of
-// the forward one.
+// the forward one; the bed-change bound holds; a non-finite bed stops the step.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -91,7 +91,7 @@ InitialBed heap(const ModelParams& p, double centre) {
 
 } // namespace
 
-TEST(V11, OneStepAmplifiesASmallSinusoidByTheSchemesFactorFarBeyondTheExplicitLimit) {
+TEST(V12, OneStepAmplifiesASmallSinusoidByTheSchemesFactorFarBeyondTheExplicitLimit) {
   const std::size_t n = 512;
   const ModelParams p = v4_bed(n);
   for (int mode : {8, 60, 200}) {
@@ -119,7 +119,7 @@ TEST(V11, OneStepAmplifiesASmallSinusoidByTheSchemesFactorFarBeyondTheExplicitLi
       const cplx z =
           cplx(0.0, -1.0) * omega_discrete(bed, k, model.grid().dx, relaxation_weight(sat)) * dt;
       const cplx expected = ros2_amplification(z);
-      std::printf("V11: mode %3d at %4.1f x the explicit step: |R| %.6f (expected %.6f), "
+      std::printf("V12: mode %3d at %4.1f x the explicit step: |R| %.6f (expected %.6f), "
                   "SSP-RK3 would give %.3g\n",
                   mode, times_explicit, std::abs(measured), std::abs(expected),
                   std::abs(ssprk3_amplification(z)));
@@ -134,7 +134,7 @@ TEST(V11, OneStepAmplifiesASmallSinusoidByTheSchemesFactorFarBeyondTheExplicitLi
   }
 }
 
-TEST(V11, TheStepIsOfSecondOrderOnASmoothBed) {
+TEST(V12, TheStepIsOfSecondOrderOnASmoothBed) {
   // A sinusoid of 1 mm and 1 m on 2 cm of sand (256 cells), no bubble, no avalanche: errors at
   // 1 s of steps dt, dt/2 and dt/4 (dt = 8 explicit limits) against steps of dt/64 fall by about
   // 4 at each halving.
@@ -168,11 +168,11 @@ TEST(V11, TheStepIsOfSecondOrderOnASmoothBed) {
     double error = 0.0;
     for (std::size_t i = 0; i < h.size(); ++i)
       error = std::max(error, std::abs(h[i] - reference[i]));
-    std::printf("V11 order: %d steps, max error %.3e m%s\n", refine * coarse, error,
+    std::printf("V12 order: %d steps, max error %.3e m%s\n", refine * coarse, error,
                 previous > 0.0 ? "" : " (8 explicit limits a step)");
     if (previous > 0.0) {
       const double order = std::log2(previous / error);
-      std::printf("V11 order: observed %.2f\n", order);
+      std::printf("V12 order: observed %.2f\n", order);
       EXPECT_GT(order, 1.8);
       EXPECT_LT(order, 2.3);
     }
@@ -180,7 +180,7 @@ TEST(V11, TheStepIsOfSecondOrderOnASmoothBed) {
   }
 }
 
-TEST(V11, SandIsConservedAndTheFloorHoldsAtManyTimesTheExplicitStep) {
+TEST(V12, SandIsConservedAndTheFloorHoldsAtManyTimesTheExplicitStep) {
   for (Boundary boundary : {Boundary::periodic, Boundary::open}) {
     ModelParams p = small_flume(256, boundary);
     p.flow.influx_fraction = boundary == Boundary::open ? 0.5 : 0.0;
@@ -202,7 +202,7 @@ TEST(V11, SandIsConservedAndTheFloorHoldsAtManyTimesTheExplicitStep) {
     const double dx = model.grid().dx;
     const double v0 = sand_volume(bed.h, bed.floor, dx), v = sand_volume(s.h, bed.floor, dx);
     const double imbalance = std::abs(v - v0 - s.sand_in + s.sand_out) / v0;
-    std::printf("V11 %s: %ld steps, the longest %.1f explicit limits, imbalance %.1e, lowest "
+    std::printf("V12 %s: %ld steps, the longest %.1f explicit limits, imbalance %.1e, lowest "
                 "cover %.1e m\n",
                 boundary == Boundary::open ? "open" : "ring", s.steps, longest, imbalance, lowest);
     EXPECT_EQ(s.time, 2.5);
@@ -216,28 +216,79 @@ TEST(V11, SandIsConservedAndTheFloorHoldsAtManyTimesTheExplicitStep) {
   }
 }
 
-TEST(V11, AReversedRunIsTheMirrorImageOfTheForwardRun) {
+TEST(V12, AReversedRunIsTheMirrorImageOfTheForwardRun) {
+  // With the step set by time.max_dt, and by the error estimate (whose sum runs in the flow's
+  // order, so that its round-off is mirrored too).
   ModelParams p = small_flume(256, Boundary::periodic);
   const InitialBed bed = heap(p, 0.6);
-  auto run = [&](int direction, std::vector<double> h) {
-    ModelParams q = p;
-    q.flow.direction = direction;
-    std::vector<double> floor = bed.floor;
-    SlicedModel model(q, floor);
-    RosenbrockStepper stepper(model, loose());
-    State s;
-    s.h = std::move(h);
-    StepControl c;
-    c.max_dt = 0.01;
-    while (s.time < 3.0)
-      stepper.step(model, s, c, 3.0 - s.time);
-    return s;
-  };
-  const State forward = run(+1, bed.h);
-  std::vector<double> mirrored = bed.h;
-  mirror_cells(mirrored);
-  State reversed = run(-1, mirrored);
-  mirror_cells(reversed.h);
-  EXPECT_EQ(forward.steps, reversed.steps);
-  EXPECT_EQ(forward.h, reversed.h);
+  for (bool by_error : {false, true}) {
+    auto run = [&](int direction, std::vector<double> h) {
+      ModelParams q = p;
+      q.flow.direction = direction;
+      SlicedModel model(q, bed.floor);
+      AdaptiveSettings tolerances = loose();
+      StepControl c;
+      c.max_dt = 0.01;
+      if (by_error) {
+        tolerances.relative_tolerance = 1e-3;
+        tolerances.absolute_tolerance = 1e-7;
+        c.max_dt = 1.0;
+      }
+      RosenbrockStepper stepper(model, tolerances);
+      State s;
+      s.h = std::move(h);
+      while (s.time < 3.0)
+        stepper.step(model, s, c, 3.0 - s.time);
+      return s;
+    };
+    const State forward = run(+1, bed.h);
+    std::vector<double> mirrored = bed.h;
+    mirror_cells(mirrored);
+    State reversed = run(-1, mirrored);
+    mirror_cells(reversed.h);
+    std::printf("V12 mirror, step by %s: %ld steps\n", by_error ? "the error" : "max_dt",
+                forward.steps);
+    EXPECT_EQ(forward.steps, reversed.steps);
+    EXPECT_EQ(forward.h, reversed.h) << (by_error ? "by the error" : "by max_dt");
+  }
+}
+
+TEST(V12, NoCellChangesInAStepByMoreThanTheBedChangeBound) {
+  // Without avalanches, the step's change is the bed's change: the bound holds at every step and
+  // sets some of them.
+  ModelParams p = small_flume(256, Boundary::periodic);
+  p.avalanche.enabled = false;
+  const InitialBed bed = heap(p, 0.0);
+  SlicedModel model(p, bed.floor);
+  RosenbrockStepper stepper(model, loose());
+  State s;
+  s.h = bed.h;
+  StepControl c;
+  c.max_dh = 2e-5; // m
+  double largest = 0.0;
+  int near_the_bound = 0;
+  for (int k = 0; k < 200; ++k) {
+    const std::vector<double> before = s.h;
+    stepper.step(model, s, c, 1e9);
+    double change = 0.0;
+    for (std::size_t i = 0; i < s.h.size(); ++i)
+      change = std::max(change, std::abs(s.h[i] - before[i]));
+    largest = std::max(largest, change);
+    near_the_bound += change > 0.8 * c.max_dh;
+  }
+  std::printf("V12 bound: largest change %.3e m of %.1e, %d of 200 steps above 0.8 of it\n",
+              largest, c.max_dh, near_the_bound);
+  EXPECT_LE(largest, c.max_dh * (1.0 + 1e-12));
+  EXPECT_GT(near_the_bound, 100);
+}
+
+TEST(V12, ANonFiniteBedIsANumericalErrorNotAnEndlessStep) {
+  ModelParams p = small_flume(128, Boundary::periodic);
+  const InitialBed bed = heap(p, 0.0);
+  SlicedModel model(p, bed.floor);
+  RosenbrockStepper stepper(model, loose());
+  State s;
+  s.h = bed.h;
+  s.h[40] = std::nan("");
+  EXPECT_THROW(stepper.step(model, s, StepControl{}, 1e9), NumericalError);
 }
