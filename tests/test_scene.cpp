@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "dunes/app/run.hpp"
 #include "dunes/io/scene.hpp"
 #include "dunes/model/initial.hpp"
 
@@ -348,4 +349,56 @@ TEST(Scene, APathTypedOnTheCommandLineIsTheWorkingDirectorysAndOneInTheSceneTheS
   }
   fs::current_path(before);
   EXPECT_MENTIONS(refusal, "initial.file = \"profile.nc\": no such file");
+}
+
+namespace {
+// A development, then a cycle of two reversed flows and a stop.
+const std::string alternating =
+    "[flow]\nrepeat = 3\nrepeat_from = 2\n"
+    "[[flow.phase]]\ndirection = 1\nsteady = true\nmax_duration = 80.0\n"
+    "[[flow.phase]]\ndirection = -1\nduration = 5.0\nu_star = 0.09\n"
+    "[[flow.phase]]\ndirection = 1\nduration = 4.0\n"
+    "[[flow.phase]]\ndirection = 0\nduration = 1.0\n";
+} // namespace
+
+TEST(Scene, ARepeatedCycleIsWrittenOutAfterThePhasesBeforeIt) {
+  const Scene s = parse_scene(alternating, "a.toml", {"flow.phase[3].duration=2.0"});
+  const auto& p = s.params.schedule;
+  ASSERT_EQ(p.size(), 1u + 3u * 3u);
+  EXPECT_EQ(p[0].end, PhaseEnd::steady);
+  for (std::size_t cycle = 0; cycle < 3; ++cycle) {
+    const std::size_t k = 1 + 3 * cycle;
+    EXPECT_EQ(p[k].direction, -1);
+    EXPECT_DOUBLE_EQ(p[k].u_star, 0.09);
+    EXPECT_DOUBLE_EQ(p[k].duration, 5.0);
+    EXPECT_EQ(p[k + 1].direction, 1);
+    EXPECT_DOUBLE_EQ(p[k + 1].duration, 2.0); // the override of the written phase, in every cycle
+    EXPECT_EQ(p[k + 2].direction, 0);
+  }
+  // The effective scene repeats nothing: read back, it is the same schedule.
+  EXPECT_EQ(s.params.repeat, 1);
+  const Scene again = parse_scene(scene_toml(s), "again.toml");
+  ASSERT_EQ(again.params.schedule.size(), p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    EXPECT_EQ(again.params.schedule[k].direction, p[k].direction) << k;
+    EXPECT_DOUBLE_EQ(again.params.schedule[k].duration, p[k].duration) << k;
+  }
+}
+
+TEST(SceneErrors, ARepeatNeedsASchedulePhasesWithinItAndNoEndTimeInItsCycle) {
+  EXPECT_MENTIONS(error_of("[flow]\nrepeat = 2\n"), "flow.repeat: repeats the phases of a");
+  EXPECT_MENTIONS(error_of(two_phases + "[flow]\nrepeat_from = 3\n"),
+                  "the schedule has 2 phases, so it must be in [1, 2]");
+  EXPECT_MENTIONS(error_of("[flow]\nrepeat = 2\n[[flow.phase]]\ndirection = 1\nend_time = 5.0\n"),
+                  "ends at a time since the run began (end_time)");
+  EXPECT_EQ(error_of(two_phases + "[flow]\nrepeat = 10000\n"), ""); // 20000 phases
+  std::string eleven = "[flow]\nrepeat = 10000\n";
+  for (int k = 0; k < 11; ++k)
+    eleven += "[[flow.phase]]\ndirection = 1\nduration = 1.0\n";
+  EXPECT_MENTIONS(error_of(eleven), "gives 110000 phases; a run holds at most 100000");
+  EXPECT_MENTIONS(error_of(alternating, {"flow.repeat=40000"}), "allowed");
+  // A phase with an end time before the cycle is fine: it is not repeated.
+  EXPECT_EQ(error_of("[flow]\nrepeat = 2\nrepeat_from = 2\n[[flow.phase]]\ndirection = 1\n"
+                     "end_time = 5.0\n[[flow.phase]]\ndirection = -1\nduration = 1.0\n"),
+            "");
 }

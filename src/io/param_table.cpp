@@ -229,6 +229,14 @@ std::vector<ParamSpec> build_table() {
          "(spin-up from rest reaches tanh(1) = 76 % of u* after it; spin-down and reversal follow "
          "the same friction length, spin_up_time * u_star); 0: the flow follows its drive at once",
          "§2.5", [](SceneParams& p) -> double& { return p.model.flow.spin_up_time; }),
+    integer("flow", "repeat", "1", closed(1, 10000),
+            "times the [[flow.phase]] schedule's phases from flow.repeat_from on run, one cycle "
+            "after the other (alternating or periodic flows); the effective scene lists them all",
+            "", [](SceneParams& p) -> long& { return p.repeat; }),
+    integer("flow", "repeat_from", "1", closed(1, 10000),
+            "the first phase (from 1) of the schedule's repeated cycle; the phases before it run "
+            "once (a development before the periodic regime)",
+            "", [](SceneParams& p) -> long& { return p.repeat_from; }),
     // [shear]
     real("shear", "A", "1", positive(100.0),
          "symmetric shear coefficient A of tau_hat1 = A(|k| + iBk) h", "§2.1, §2.3",

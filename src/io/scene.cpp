@@ -136,6 +136,22 @@ const ParamSpec& lookup(const std::string& section, const std::string& key, cons
 
 // Cells of one run (nx * ny): the largest profile the table allows.
 constexpr std::size_t max_cells = std::size_t{1} << 24;
+// The most phases a schedule expands to: each has its row of phase summaries in the output.
+constexpr std::size_t max_phases = 100000;
+
+// flow.repeat: the cycle from flow.repeat_from written out `repeat` times, so that everything
+// downstream (the run, its phase summaries, `dunes check`) sees plain phases; the effective scene
+// then repeats nothing, and reading it back gives the same schedule.
+void expand_repeat(SceneParams& p) {
+  if (p.repeat == 1)
+    return;
+  const auto first = p.schedule.begin() + (p.repeat_from - 1);
+  const std::vector<FlowPhaseParams> cycle(first, p.schedule.end());
+  for (long k = 1; k < p.repeat; ++k)
+    p.schedule.insert(p.schedule.end(), cycle.begin(), cycle.end());
+  p.repeat = 1;
+  p.repeat_from = 1;
+}
 
 // The name under which a key of [[flow.phase]] number k (from 0) is located.
 std::string phase_key(std::size_t k, const std::string& key) {
@@ -239,6 +255,7 @@ struct Checker {
   // before the run (durations and end times) must follow one another.
   void check_schedule() const {
     const auto& schedule = scene.params.schedule;
+    check_repeat();
     if (schedule.empty())
       return;
     if (given("flow.direction"))
@@ -266,6 +283,36 @@ struct Checker {
         known = false; // a steady or t_c-long phase: its end is known only when it comes
       }
     }
+  }
+
+  // flow.repeat and flow.repeat_from: a cycle of the schedule's phases, none of which ends at a
+  // time since the run began (that time would pass in the first cycle).
+  void check_repeat() const {
+    const auto& schedule = scene.params.schedule;
+    const long repeat = scene.params.repeat, from = scene.params.repeat_from;
+    if (repeat == 1 && from == 1)
+      return;
+    const std::string key = given("flow.repeat") ? "flow.repeat" : "flow.repeat_from";
+    if (schedule.empty())
+      contradiction(key, "repeats the phases of a [[flow.phase]] schedule; the scene has none");
+    if (from > static_cast<long>(schedule.size()))
+      contradiction("flow.repeat_from", "= " + std::to_string(from) + ": the schedule has " +
+                                            std::to_string(schedule.size()) +
+                                            " phases, so it must be in [1, " +
+                                            std::to_string(schedule.size()) + "]");
+    for (std::size_t k = static_cast<std::size_t>(from - 1); k < schedule.size(); ++k)
+      if (schedule[k].end == PhaseEnd::end_time)
+        fail(at(phase_key(k, "end_time")),
+             "[[flow.phase]] #" + std::to_string(k + 1) +
+                 " ends at a time since the run began (end_time), which only one cycle of "
+                 "flow.repeat can reach; give it a duration instead");
+    const std::size_t cycle = schedule.size() - static_cast<std::size_t>(from - 1);
+    const std::size_t total =
+        static_cast<std::size_t>(from - 1) + cycle * static_cast<std::size_t>(repeat);
+    if (total > max_phases)
+      contradiction("flow.repeat", "gives " + std::to_string(total) +
+                                       " phases; a run holds at most " +
+                                       std::to_string(max_phases));
   }
 
   void check_cells() const {
@@ -686,6 +733,7 @@ Scene parse_in(const std::string& text, const std::string& source,
   for (auto& phase : scene.params.schedule)
     if (phase.u_star < 0.0)
       phase.u_star = scene.params.model.flow.u_star;
+  expand_repeat(scene.params);
   return scene;
 }
 

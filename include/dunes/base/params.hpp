@@ -175,6 +175,11 @@ struct ModelParams {
 struct SceneParams {
   ModelParams model;
   std::vector<FlowPhaseParams> schedule; // empty: one phase of time.duration
+  // The schedule's phases from repeat_from (from 1) to its end run `repeat` times in a row: a
+  // periodic regime after a first development. Expanded into `schedule` when the scene is read,
+  // after which both are 1.
+  long repeat = 1;
+  long repeat_from = 1;
   DiagnosticsParams diagnostics;
   TimeParams time;
   InitialParams initial;
