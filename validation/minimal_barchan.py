@@ -4,6 +4,12 @@ become a barchan with two horns that lasts 2 t_c, over cone size and u*/u_t, for
 transport law and 3D fidelity. Writes validation/minimal_barchan.md (a section of the report),
 validation/figures/minimal_barchan.png and out/minimal_barchan/summary.csv.
 
+Every member's classified row is kept under git in validation/data/minimal_barchan_members.csv
+(MEMBERS_CSV): the rows of the members classified by this invocation replace those of the same
+member (fidelity, law, F, u*) there, and the section and figure are written from all its rows,
+so that a few new members need not re-run the others (hours). It was seeded from the members
+table of the section as it stood (--seed-from-section).
+
 Every member is configs/barchan/minimal_cone.toml with the cone scaled by F (radius 11 F mm,
 height 5.4 F mm: scene 2's cone at the angle of repose), the bed scaled with it (length
 max(0.4, 0.15 F) m, width 0.1 F m, so that neighbours across the periodic width stay four cone
@@ -22,8 +28,11 @@ from the dune's length at that record; it is lost at the first of two failing re
 
 Usage: /usr/bin/python3 validation/minimal_barchan.py [--sizes 2,2.8,4] [--ustar 0.0136,0.016,...]
            [--laws flux_proportional,none] [--fidelities sliced] [-j 2] [--dunes PATH]
-           [--skip-runs] [--fine] [--ci]
-  --skip-runs  only classify existing outputs and rewrite the section and figure
+           [--skip-runs] [--fine] [--seed-from-section] [--ci]
+  --skip-runs  only classify existing outputs (none: the stored rows alone) and rewrite the
+               section and figure
+  --seed-from-section  write MEMBERS_CSV from the members table of validation/minimal_barchan.md
+               and stop (the one-off step that made it; overwrites it)
   --fine       also each member at dx/2, dy/2 (its outputs beside, suffix _fine)
   --ci         the CI check instead: the aeolian barchan (configs/barchan/aeolian_gaussian_hill
                .toml) on a coarse grid must form a barchan with two horns that lasts 2 t_c of
@@ -50,6 +59,7 @@ BASE_SCENE = os.path.join(flume.ROOT, "configs", "barchan", "minimal_cone.toml")
 OUT_DIR = os.path.join(flume.ROOT, "out", "minimal_barchan")
 SECTION = os.path.join(flume.ROOT, "validation", "minimal_barchan.md")
 FIGURE = os.path.join(flume.ROOT, "validation", "figures", "minimal_barchan.png")
+MEMBERS_CSV = os.path.join(flume.ROOT, "validation", "data", "minimal_barchan_members.csv")
 
 # Scene 2's material (configs/barchan/subaqueous_cone.toml) and the model's water defaults.
 DIAMETER, DENSITY_RATIO = 0.2e-3, 2.5
@@ -201,13 +211,68 @@ def row_of(member, result, wall):
             "wall_s": wall}
 
 
-def write_csv(rows, path):
+def write_csv(rows, path, columns=COLUMNS, digits=4, header=""):
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, COLUMNS, extrasaction="ignore")
+        f.write(header)
+        w = csv.DictWriter(f, columns, extrasaction="ignore")
         w.writeheader()
         for r in rows:
-            w.writerow({k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()})
+            w.writerow({k: (f"{v:.{digits}g}" if isinstance(v, float) else v)
+                        for k, v in r.items()})
+
+
+# The members table's columns, in its order; MEMBERS_CSV holds these.
+TABLE_COLUMNS = ["fidelity", "law", "size", "cone_diameter_Lsat", "u_star", "u_star_over_u_t",
+                 "verdict", "lost_by", "formed_s", "tc_s", "kept_tc", "sand_left", "wall_s"]
+TEXT_COLUMNS = ("fidelity", "law", "verdict", "lost_by")
+MEMBERS_HEADER = ("# Every member of validation/minimal_barchan.py, classified (its members table's "
+                  "columns; seconds, m/s).\n# Written by that script, which merges the rows of new "
+                  "runs in (a member: fidelity, law, size F, u_star); nan: not applicable or not "
+                  "recorded.\n")
+FIDELITY_ORDER = {"sliced": 0, "full": 1}
+
+
+def member_key(r):
+    """A member's identity and its place in the tables: the fine members after the others,
+    sliced before full, then law, F and u*."""
+    fidelity, _, fine = r["fidelity"].partition(" ")
+    return (fine, FIDELITY_ORDER.get(fidelity, len(FIDELITY_ORDER)), fidelity, r["law"],
+            float(f"{r['size']:g}"), float(f"{r['u_star']:g}"))
+
+
+def read_members(path=MEMBERS_CSV):
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        rows = csv.DictReader(line for line in f if not line.startswith("#"))
+        return [{k: (v if k in TEXT_COLUMNS else float(v)) for k, v in r.items()} for r in rows]
+
+
+def merge_members(stored, new):
+    """The stored rows with those of the new members replacing theirs (a wall time not measured
+    now, as under --skip-runs, keeps the stored one), in the tables' order."""
+    merged = {member_key(r): r for r in stored}
+    for r in new:
+        old = merged.get(member_key(r))
+        if old is not None and math.isnan(r["wall_s"]):
+            r = {**r, "wall_s": old["wall_s"]}
+        merged[member_key(r)] = r
+    return [merged[k] for k in sorted(merged)]
+
+
+def write_members(rows, path=MEMBERS_CSV):
+    write_csv(rows, path, TABLE_COLUMNS, digits=6, header=MEMBERS_HEADER)
+
+
+def members_of_section(path=SECTION):
+    """The rows of the section's members table (its cells as printed; "–" as NaN)."""
+    with open(path) as f:
+        lines = f.read().split("Every member:", 1)[1].strip().splitlines()[2:]
+    cells = [[c.strip() for c in line.strip().strip("|").split("|")] for line in lines
+             if line.startswith("|")]
+    return [{k: (v if k in TEXT_COLUMNS else math.nan if v == "–" else float(v))
+             for k, v in zip(TABLE_COLUMNS, row)} for row in cells]
 
 
 MARKERS = {"barchan": ("o", "black", "barchan, kept 2 t_c"),
@@ -249,7 +314,8 @@ def minimal_sizes(rows):
     that did (cone diameters in L_sat), from the members run."""
     lines = ["| fidelity | coupling | u*/u_t | largest cone without (F, cone/L_sat) | "
              "smallest cone with a lasting barchan (F, cone/L_sat) |", "|---|---|---|---|---|"]
-    groups = sorted({(r["fidelity"], r["law"], r["u_star"]) for r in rows})
+    groups = sorted({(r["fidelity"], r["law"], r["u_star"]) for r in rows},
+                    key=lambda g: member_key(dict(zip(("fidelity", "law", "u_star"), g), size=0)))
     for fidelity, law, u_star in groups:
         members = sorted((r for r in rows if (r["fidelity"], r["law"], r["u_star"]) ==
                           (fidelity, law, u_star)), key=lambda r: r["size"])
@@ -263,7 +329,12 @@ def minimal_sizes(rows):
     return lines
 
 
-def section(rows, command):
+# The section's "Reproduce" line: what made the stored rows and what is not run yet.
+REPRODUCE = ("`/usr/bin/python3 validation/minimal_barchan.py --sizes 1,2,2.8,4 -j 2` (about 2 h "
+             "of CPU; F = 4 at u*/u_t = 2.21 was not run)")
+
+
+def section(rows, reproduce):
     lines = ["## 10. The minimal barchan of the model\n",
              "Which cones of scene 2's sand become a barchan with two horns that lasts 2 t_c "
              "(validation/minimal_barchan.py: a slip face on the central slice, horns reaching "
@@ -272,16 +343,14 @@ def section(rows, command):
              f"barchan first forms). Cones of scene 2's shape scaled by F (diameter 22 F mm = "
              f"{2 * CONE_RADIUS / SATURATION_LENGTH:.1f} F L_sat), u_t = {u_threshold():.4f} m/s "
              f"(θ_t = {THRESHOLD_SHIELDS}), every run {DURATION_TC:g} t_c of its cone.\n",
-             f"Reproduce: `{command}`\n", "![minimal barchan](figures/minimal_barchan.png)\n"]
+             f"Reproduce: {reproduce}\n", "![minimal barchan](figures/minimal_barchan.png)\n"]
     lines += minimal_sizes(rows)
     lines += ["", "Every member:", "",
               "| fidelity | coupling | F | cone / L_sat | u* (m/s) | u*/u_t | verdict | lost by | "
               "formed (s) | t_c (s) | kept (t_c) | sand left | wall (s) |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append("| " + " | ".join(fmt(r[k]) for k in (
-            "fidelity", "law", "size", "cone_diameter_Lsat", "u_star", "u_star_over_u_t",
-            "verdict", "lost_by", "formed_s", "tc_s", "kept_tc", "sand_left", "wall_s")) + " |")
+        lines.append("| " + " | ".join(fmt(r[k]) for k in TABLE_COLUMNS) + " |")
     with open(SECTION, "w") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -330,11 +399,15 @@ def main(argv=None):
     ap.add_argument("--dunes", default=flume.DEFAULT_DUNES)
     ap.add_argument("--skip-runs", action="store_true")
     ap.add_argument("--fine", action="store_true")
+    ap.add_argument("--seed-from-section", action="store_true")
     ap.add_argument("--ci", action="store_true")
     ap.add_argument("--out", default=os.path.join(OUT_DIR, "ci"), help="--ci: output folder")
     a = ap.parse_args(argv)
     if a.ci:
         return ci_check(a.dunes, a.out)
+    if a.seed_from_section:
+        write_members(members_of_section())
+        return 0
     members = [(fid, law, float(s), float(u)) for fid in a.fidelities.split(",")
                for law in a.laws.split(",") for s in a.sizes.split(",")
                for u in a.ustar.split(",")]
@@ -359,8 +432,10 @@ def main(argv=None):
                 r["fidelity"] += " dx/2" if fine else ""
                 rows.append(r)
     write_csv(rows, os.path.join(OUT_DIR, "summary.csv"))
-    figure(rows)
-    section(rows, "/usr/bin/python3 validation/minimal_barchan.py " + " ".join(sys.argv[1:]))
+    merged = merge_members(read_members(), rows)
+    write_members(merged)
+    figure(merged)
+    section(merged, REPRODUCE)
     for r in rows:
         print(f"{r['fidelity']:12s} {r['law']:18s} F={r['size']:<4g} u*={r['u_star']:<7g} "
               f"{r['verdict']:9s} kept {r['kept_tc']:.2f} t_c, sand left {r['sand_left']:.2f}")
