@@ -27,7 +27,7 @@ from the dune's length at that record; it is lost at the first of two failing re
 "spread" when none formed; "short" when the run ended before 2 t_c had passed.
 
 Usage: /usr/bin/python3 validation/minimal_barchan.py [--sizes 2,2.8,4] [--ustar 0.0136,0.016,...]
-           [--laws flux_proportional,none] [--fidelities sliced] [-j 2] [--dunes PATH]
+           [--laws flux_proportional,none] [--fidelities sliced,full] [-j 2] [--dunes PATH]
            [--skip-runs] [--fine] [--seed-from-section] [--ci]
   --skip-runs  only classify existing outputs (none: the stored rows alone) and rewrite the
                section and figure
@@ -282,9 +282,11 @@ MARKERS = {"barchan": ("o", "black", "barchan, kept 2 t_c"),
 
 
 def figure(rows):
-    panels = sorted({(r["fidelity"], r["law"]) for r in rows})
+    panels = sorted({(r["fidelity"], r["law"]) for r in rows},
+                    key=lambda p: member_key({"fidelity": p[0], "law": p[1], "size": 0,
+                                              "u_star": 0}))
     fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.6), squeeze=False,
-                             sharey=True)
+                             sharex=True, sharey=True)
     for ax, (fidelity, law) in zip(axes[0], panels):
         for verdict, (marker, face, label) in MARKERS.items():
             pts = [(r["u_star_over_u_t"], r["cone_diameter_Lsat"]) for r in rows
@@ -298,7 +300,12 @@ def figure(rows):
         ax.set_xlabel("u*/u_t")
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("cone diameter / L_sat")
-    axes[0][-1].legend(fontsize=8, loc="best")
+    # every verdict drawn in any panel, in MARKERS' order: a panel may lack some
+    legend = {}
+    for ax in axes[0]:
+        legend.update(zip(*reversed(ax.get_legend_handles_labels())))
+    labels = [label for _, _, label in MARKERS.values() if label in legend]
+    axes[0][-1].legend([legend[label] for label in labels], labels, fontsize=8, loc="best")
     fig.tight_layout()
     os.makedirs(os.path.dirname(FIGURE), exist_ok=True)
     fig.savefig(FIGURE, dpi=120)
@@ -330,8 +337,32 @@ def minimal_sizes(rows):
 
 
 # The section's "Reproduce" line: what made the stored rows and what is not run yet.
-REPRODUCE = ("`/usr/bin/python3 validation/minimal_barchan.py --sizes 1,2,2.8,4 -j 2` (about 2 h "
-             "of CPU; F = 4 at u*/u_t = 2.21 was not run)")
+REPRODUCE = (
+    "`/usr/bin/python3 validation/minimal_barchan.py --sizes 1,2,2.8,4 -j 2` for the sliced "
+    "members (about 2 h of CPU; their wall times were not recorded), then on one core each "
+    "`nice -n 5 /usr/bin/python3 validation/minimal_barchan.py --sizes 4 --ustar 0.026 -j 1` "
+    "(sliced F = 4 at u*/u_t = 2.21, both laws) and `nice -n 5 /usr/bin/python3 "
+    "validation/minimal_barchan.py --fidelities full --laws flux_proportional --sizes 2.8 "
+    "--ustar 0.016 -j 1` and the same with `--sizes 4` (the full members); the wall column "
+    "gives the time of each member it records. `--skip-runs` alone rewrites this section and "
+    "the figure from validation/data/minimal_barchan_members.csv. Not run: the sliced law none "
+    "at F = 4 below u*/u_t = 2.21; at full fidelity every other F and u* and the law none.")
+
+
+def full_against_sliced(rows):
+    """A sentence per full-fidelity member: its numbers beside those of the sliced member of the
+    same law, F and u* (none without one)."""
+    def numbers(r):
+        lost = f" (lost by {r['lost_by']})" if r["lost_by"] else ""
+        return (f"{r['verdict']}{lost}, formed at {fmt(r['formed_s'])} s, kept {fmt(r['kept_tc'])} t_c, "
+                f"sand left {fmt(r['sand_left'])}"
+                + ("" if math.isnan(r["wall_s"]) else f", wall {r['wall_s']:.0f} s"))
+    sliced = {member_key({**r, "fidelity": "full"}): r for r in rows if r["fidelity"] == "sliced"}
+    lines = [f"Full 3D against sliced ({r['law']}, F = {r['size']:g}, u*/u_t = "
+             f"{r['u_star_over_u_t']:.2f}): full {numbers(r)}; sliced {numbers(sliced[key])}."
+             for r in rows if r["fidelity"] == "full"
+             for key in [member_key(r)] if key in sliced]
+    return [part for line in lines for part in ("", line)]
 
 
 def section(rows, reproduce):
@@ -345,6 +376,7 @@ def section(rows, reproduce):
              f"(θ_t = {THRESHOLD_SHIELDS}), every run {DURATION_TC:g} t_c of its cone.\n",
              f"Reproduce: {reproduce}\n", "![minimal barchan](figures/minimal_barchan.png)\n"]
     lines += minimal_sizes(rows)
+    lines += full_against_sliced(rows)
     lines += ["", "Every member:", "",
               "| fidelity | coupling | F | cone / L_sat | u* (m/s) | u*/u_t | verdict | lost by | "
               "formed (s) | t_c (s) | kept (t_c) | sand left | wall (s) |",
