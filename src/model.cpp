@@ -15,6 +15,12 @@
 namespace dunes {
 
 namespace {
+// The step at which a spectral radius (1/s) sits at `reach` of a scheme's stability region;
+// unbounded without one.
+double step_of_radius(double reach, double radius) {
+  return radius > 0.0 ? reach / radius : std::numeric_limits<double>::infinity();
+}
+
 double tan_deg(double deg) {
   return std::tan(deg * std::numbers::pi / 180.0);
 }
@@ -314,31 +320,28 @@ double SlicedModel::stiffest_Q_tau() const {
   return scales_.tau0 * q_sat_law_.largest_derivative(fields_.tau);
 }
 
+double SlicedModel::transverse_radius() const {
+  return transverse() ? 4.0 * largest_diffusivity_ / (dy_ * dy_) : 0.0;
+}
+
 double SlicedModel::stable_step(double fraction) const {
   if (flow_.direction == 0 || flow_.u_star <= 0.0)
     return std::numeric_limits<double>::infinity();
   // Streamwise modes fill a half-disc of this radius; transverse ones add at most 4 D / dy^2
   // along the negative real axis, so the sum stays in the half-disc of the summed radius.
-  double radius = stiffest_Q_tau() * radius_per_Qtau_;
-  radius *= 1.0 + closure_->cross_slice_radius_ratio(); // 1 for a closure that crosses none
-  if (transverse())
-    radius += 4.0 * largest_diffusivity_ / (dy_ * dy_);
-  if (radius <= 0.0)
-    return std::numeric_limits<double>::infinity();
-  return fraction * ssprk3_stability_radius / radius;
+  const double streamwise = stiffest_Q_tau() * radius_per_Qtau_;
+  const double cross = closure_->cross_slice_radius_ratio(); // 0 for a closure that crosses none
+  return step_of_radius(fraction * ssprk3_stability_radius,
+                        streamwise * (1.0 + cross) + transverse_radius());
 }
 
 double SlicedModel::explicit_remainder_step(double fraction) const {
   if (flow_.direction == 0 || flow_.u_star <= 0.0)
     return std::numeric_limits<double>::infinity();
-  double radius = stiffest_Q_tau() * radius_per_Qtau_ * closure_->cross_slice_radius_ratio();
-  if (transverse())
-    radius += 4.0 * largest_diffusivity_ / (dy_ * dy_);
   // Without an implicit part the two-stage scheme is Heun's, whose reach along the negative
   // real axis is 2; the cross-slice flux is not only diffusive, so 1 is taken for the sum.
-  if (radius <= 0.0)
-    return std::numeric_limits<double>::infinity();
-  return fraction / radius;
+  const double cross = stiffest_Q_tau() * radius_per_Qtau_ * closure_->cross_slice_radius_ratio();
+  return step_of_radius(fraction, cross + transverse_radius());
 }
 
 void SlicedModel::keep_along_flow(std::span<double> q) const {

@@ -8,15 +8,12 @@
 
 namespace dunes {
 
-namespace {
-// Sand through the boundary faces during a stage of weight w dt (a ring has none).
-void account_boundaries(const SlicedModel& model, const std::vector<double>& q, double weight_dt,
+void account_boundaries(const SlicedModel& model, std::span<const double> q, double weight_dt,
                         State& s) {
   const BoundaryExchange b = model.boundary_exchange(q);
   s.sand_in += weight_dt * b.in;
   s.sand_out += weight_dt * b.out;
 }
-} // namespace
 
 double allowed_step(const SlicedModel& model, std::span<const double> dhdt,
                     const StepControl& control) {

@@ -19,6 +19,15 @@ double step_factor(double norm) {
     return 2.0;
   return std::clamp(0.9 / std::sqrt(norm), 0.2, 2.0);
 }
+
+// to = from + dt rate, cell by cell over the workers (to may be from).
+void add_step(std::span<const double> from, double dt, std::span<const double> rate,
+              std::span<double> to) {
+  parallel_ranges(to.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+      to[i] = from[i] + dt * rate[i];
+  });
+}
 } // namespace
 
 RosenbrockStepper::RosenbrockStepper(const SlicedModel& model, const AdaptiveSettings& settings)
@@ -70,10 +79,7 @@ bool RosenbrockStepper::try_step(SlicedModel& model, const State& s, double dt, 
   model.keep_along_flow(p1_);
   model.limit_fluxes(h, dt, p1_);
   model.tendency(p1_, k_);
-  parallel_ranges(h.size(), [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i)
-      stage_[i] = h[i] + dt * k_[i];
-  });
+  add_step(h, dt, k_, stage_);
   // W k2 = f(h + dt k1) - 2 k1.
   model.face_fluxes(stage_, 0.0, p2_);
   for (std::size_t f = 0; f < nf; ++f)
@@ -90,12 +96,12 @@ bool RosenbrockStepper::try_step(SlicedModel& model, const State& s, double dt, 
   model.keep_along_flow(p2_);
   model.limit_fluxes(h, dt, p2_);
   model.tendency(p2_, k_);
-  // The change grows about as the step: the next step, or the retry, aims a little below the
-  // bound rather than at twice the step, which would be rejected.
   const double change = dt * largest_magnitude(k_);
   if (!std::isfinite(norm) || !std::isfinite(change))
     throw NumericalError("ROS2: the step of " + std::to_string(dt) +
                          " s from t = " + std::to_string(s.time) + " s gave a non-finite bed");
+  // The change grows about as the step: the next step, or the retry, aims a little below the
+  // bound rather than at twice the step, which would be rejected.
   if (change > 0.0)
     factor = std::min(factor, 0.9 * control_max_dh_ / change);
   return norm <= 1.0 && change <= control_max_dh_;
@@ -130,16 +136,10 @@ StepReport RosenbrockStepper::step(SlicedModel& model, State& s, const StepContr
   const double proposed = std::min(dt * factor, 2.0 * cap);
   const bool cut_by_event = dt == dt_limit && planned_before_ > 0.0 && factor >= 1.0;
   planned_ = cut_by_event ? std::max(proposed, planned_before_) : proposed;
-  const BoundaryExchange b = model.boundary_exchange(p2_);
-  s.sand_in += dt * b.in;
-  s.sand_out += dt * b.out;
-  auto& h = s.h;
-  parallel_ranges(h.size(), [&](std::size_t b0, std::size_t e) {
-    for (std::size_t i = b0; i < e; ++i)
-      h[i] += dt * k_[i];
-  });
+  account_boundaries(model, p2_, dt, s);
+  add_step(s.h, dt, k_, s.h);
   r.dt = dt;
-  r.avalanche = model.relax(h);
+  r.avalanche = model.relax(s.h);
   s.time += dt;
   s.steps += 1;
   return r;

@@ -25,8 +25,7 @@ StiffFluxSolve::StiffFluxSolve(std::size_t nx, std::size_t rows, double dx, bool
 void StiffFluxSolve::set_bed(const LinearBed& unit_bed, double beta) {
   LinearBed bed = unit_bed;
   bed.Q_tau = 1.0;
-  if (beta == beta_ && bed.A == bed_.A && bed.B == bed_.B && bed.L_sat == bed_.L_sat &&
-      bed.slope_term == bed_.slope_term)
+  if (beta == beta_ && bed == bed_)
     return;
   bed_ = bed;
   beta_ = beta;

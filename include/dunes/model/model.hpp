@@ -115,6 +115,8 @@ public:
   LinearBed linear_bed() const;
 
 private:
+  // The spectral radius (1/s) the transverse diffusion adds, 4 D / dy^2 (0 without it).
+  double transverse_radius() const;
   bool transverse() const {
     return ny_ > 1 && (params_.slices.coupling != Coupling::none || closure_->crosses_slices());
   }

@@ -11,6 +11,7 @@ struct LinearBed {
   double Q_tau;      // tau0 dq_s/dtau at tau0, bulk flux (m^2/s)
   double L_sat;      // m
   double slope_term; // (tau_t/tau0)/mu = 1/(mu r^2); 0 without slope correction
+  bool operator==(const LinearBed&) const = default;
 };
 
 // omega(k) of §6.1 for h ~ exp(i(kx - omega t)), flow in +x: growth rate Im, phase speed Re/k.

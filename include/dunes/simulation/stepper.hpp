@@ -28,6 +28,11 @@ struct StepReport {
 double allowed_step(const SlicedModel& model, std::span<const double> dhdt,
                     const StepControl& control);
 
+// Counts the sand through the boundary faces of fluxes q over weight_dt (s) of a step into the
+// state's sand_in and sand_out (a ring has none).
+void account_boundaries(const SlicedModel& model, std::span<const double> q, double weight_dt,
+                        State& s);
+
 // A time-stepping scheme: advances `state` by one step of at most `dt_limit` seconds (the
 // caller's next event), keeping h above the floor and counting the sand through the boundaries.
 class Stepper {
