@@ -4,9 +4,12 @@ steady -> 5 s stopped -> reversed -> steady) under each mechanism configuration 
 CONFIGURATIONS, all at one transport rate; writes validation/mechanisms.md (section 9 of the
 report) and validation/figures/mechanisms_*.png.
 
-Every configuration shares transport.mpm_coefficient = --mpm-coefficient (the rate calibrated
-so that case c's heap develops in 76 s). At that rate the steady phases are much longer than
-the scenes' guards expect, so each run sets its steady phases' max_duration to
+Every configuration shares transport.mpm_coefficient = --mpm-coefficient, by default the rate
+calibrated so that case c's heap develops in 76 s, read from configs/flume/calibrated/case_c.toml
+(validation/calibrate_rate.py). Transport is then S = 8/C times slower than in the scenes, so the
+steady criterion's plateau window is S of the model's t_c (diagnostics.steady_window_tc, as in the
+calibrated scenes: one turnover of the calibrated transport). The steady phases are much longer
+than the scenes' guards expect, so each run sets its steady phases' max_duration to
 GUARD_FACTOR times the scene's, diagnostics.every to t_c/DIAGNOSTICS_PER_TC and output.every
 to t_c/RECORDS_PER_TC (t_c of a nominal 0.5 m dune at the case's u*, flume.output_every's), so
 that the stages of the reversal are resolved. The stages: the significant rises and falls of
@@ -18,7 +21,7 @@ out/mechanisms_nx{nx}/summary.csv. Two runs at a time by default; on a shared ma
 under `nice -n 10`.
 
 Usage: /usr/bin/python3 validation/mechanisms.py [--nx 2048] [--configs plain,history]
-           [--cases abcdef] [--mpm-coefficient 0.2137] [--stage-tolerance 0.01] [-j 2]
+           [--cases abcdef] [--mpm-coefficient C] [--stage-tolerance 0.01] [-j 2]
            [--dunes PATH] [--skip-runs]
   --configs    the configurations to run (default: all); the report covers every
                configuration whose outputs exist
@@ -31,6 +34,7 @@ import math
 import os
 import subprocess
 import sys
+import tomllib
 
 import matplotlib
 
@@ -42,7 +46,8 @@ import numpy as np  # noqa: E402
 import flume  # noqa: E402
 import report  # noqa: E402
 
-DEFAULT_MPM_COEFFICIENT = 0.2137  # calibrated: case c's heap develops in 76 s
+SCENE_MPM_COEFFICIENT = 8.0  # transport.mpm_coefficient of configs/flume (physics.md §4.2)
+CALIBRATED_SCENE = os.path.join(flume.ROOT, "configs", "flume", "calibrated", "case_c.toml")
 GUARD_FACTOR = 40  # steady phases' max_duration: this times the scene's (12 t_c of the study)
 DIAGNOSTICS_PER_TC = 70  # diagnostics.every = t_c / this (about T_dev / 300)
 RECORDS_PER_TC = 100  # output.every = t_c / this
@@ -107,10 +112,18 @@ def slug(config):
     return config.replace("+", "_and_")
 
 
+def calibrated_coefficient():
+    """The transport rate calibrated on case c's 76 s, as the calibrated scene states it."""
+    with open(CALIBRATED_SCENE, "rb") as f:
+        return tomllib.load(f)["transport"]["mpm_coefficient"]
+
+
 def case_settings(config, case, mpm_coefficient):
-    """The `--set` overrides of one run: the shared rate, guards and intervals, then the
+    """The `--set` overrides of one run: the shared rate, window, guards and intervals, then the
     configuration's own."""
+    slow_down = SCENE_MPM_COEFFICIENT / mpm_coefficient
     settings = [f"transport.mpm_coefficient={mpm_coefficient:.6g}",
+                f"diagnostics.steady_window_tc={slow_down:.6g}",
                 f"diagnostics.every={nominal_tc(case) / DIAGNOSTICS_PER_TC:.6g}"]
     for k, phase in enumerate(flume.scene(case)["flow"]["phase"], start=1):
         if phase.get("steady"):
@@ -596,7 +609,10 @@ def write_section(configs, rows, nx, mpm_coefficient, tolerance, figures, histor
         "Each heap case a-f runs its whole cycle (heap -> steady -> 5 s stopped -> reversed -> "
         "steady) under each configuration below. All share the calibrated transport rate "
         f"`transport.mpm_coefficient` = {mpm_used:g} (against the scenes' 8, so every phase "
-        f"is about {8 / mpm_used:.0f} times slower in seconds); the steady phases' guard "
+        f"is S = {SCENE_MPM_COEFFICIENT / mpm_used:.1f} times slower in seconds); the "
+        "steady criterion's plateau window is S of the model's t_c "
+        f"(`diagnostics.steady_window_tc` = {SCENE_MPM_COEFFICIENT / mpm_used:.4g}, one turnover "
+        "of the calibrated transport, as in configs/flume/calibrated/); the steady phases' guard "
         f"(`max_duration`) is {GUARD_FACTOR} times the scene's (216 s for c, so 8640 s); "
         f"`diagnostics.every` = t_c/{DIAGNOSTICS_PER_TC} and `output.every` = "
         f"t_c/{RECORDS_PER_TC}, t_c of a 0.5 m dune at the case's u* ({nominal_tc('c'):.1f} s "
@@ -676,12 +692,14 @@ def main(argv=None):
     ap.add_argument("--nx", type=int, default=2048)
     ap.add_argument("--configs", default=",".join(CONFIGURATIONS))
     ap.add_argument("--cases", default=flume.HEAP_CASES)
-    ap.add_argument("--mpm-coefficient", type=float, default=DEFAULT_MPM_COEFFICIENT)
+    ap.add_argument("--mpm-coefficient", type=float, default=None)
     ap.add_argument("--stage-tolerance", type=float, default=STAGE_TOLERANCE)
     ap.add_argument("-j", type=int, default=2)
     ap.add_argument("--dunes", default=flume.DEFAULT_DUNES)
     ap.add_argument("--skip-runs", action="store_true")
     args = ap.parse_args(argv)
+    if args.mpm_coefficient is None:
+        args.mpm_coefficient = calibrated_coefficient()
     configs = args.configs.split(",")
     unknown = [c for c in configs if c not in CONFIGURATIONS]
     if unknown:
