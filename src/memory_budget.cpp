@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 namespace dunes {
@@ -23,19 +24,39 @@ constexpr double sliced_bytes_per_cell = 540.0;
 constexpr double fixed_bytes = 24.0 * 1024 * 1024;
 constexpr double megabyte = 1024.0 * 1024.0;
 
-// The process's address space now (VmSize of /proc/self/status; 0 where there is none).
-double address_space_now() {
-  std::ifstream status("/proc/self/status");
+// A "Key: N kB" line of a /proc file in bytes (none where the file or the key is missing).
+std::optional<double> kilobytes_of(const std::string& path, const std::string& wanted) {
+  std::ifstream file(path);
   std::string key;
   double kb = 0.0;
-  while (status >> key) {
-    if (key == "VmSize:") {
-      status >> kb;
+  while (file >> key) {
+    if (key == wanted && file >> kb)
       return 1024.0 * kb;
-    }
-    status.ignore(1 << 12, '\n');
+    file.ignore(1 << 12, '\n');
   }
-  return 0.0;
+  return std::nullopt;
+}
+
+// The process's address space and resident memory now (0 where /proc has none).
+double address_space_now() {
+  return kilobytes_of("/proc/self/status", "VmSize:").value_or(0.0);
+}
+double resident_now() {
+  return kilobytes_of("/proc/self/status", "VmRSS:").value_or(0.0);
+}
+
+// A cgroup's memory limit file: a number of bytes, or "max" (v2) or a huge number (v1, "no limit"
+// is the largest page-aligned 63-bit value) when there is none.
+std::optional<double> cgroup_limit(const std::string& path) {
+  std::ifstream file(path);
+  std::string text;
+  if (!(file >> text) || text == "max")
+    return std::nullopt;
+  char* end = nullptr;
+  const double bytes = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !(bytes > 0.0) || bytes >= std::ldexp(1.0, 60))
+    return std::nullopt;
+  return bytes;
 }
 
 // A worker thread's stack (RLIMIT_STACK, which glibc gives each new thread; 8 MiB if unlimited).
@@ -54,6 +75,21 @@ std::string megabytes(double bytes) {
 
 } // namespace
 
+PhysicalMemory read_physical_memory(const std::string& root) {
+  PhysicalMemory m;
+  m.limit = kilobytes_of(root + "/proc/meminfo", "MemTotal:");
+  m.limit_source = "this machine has";
+  m.available = kilobytes_of(root + "/proc/meminfo", "MemAvailable:");
+  auto cgroup = cgroup_limit(root + "/sys/fs/cgroup/memory.max");
+  if (!cgroup)
+    cgroup = cgroup_limit(root + "/sys/fs/cgroup/memory/memory.limit_in_bytes");
+  if (cgroup && (!m.limit || *cgroup < *m.limit)) {
+    m.limit = cgroup;
+    m.limit_source = "the cgroup memory limit allows";
+  }
+  return m;
+}
+
 MemoryBudget memory_budget(const ModelParams& p, int threads) {
   MemoryBudget b;
   const std::size_t ny = p.slices.ny;
@@ -61,25 +97,53 @@ MemoryBudget memory_budget(const ModelParams& p, int threads) {
   b.model = ny <= 1 ? "profile" : p.slices.full_shear ? "full 3D" : "sliced";
   const double per_cell =
       ny > 1 && p.slices.full_shear ? full_bytes_per_cell : sliced_bytes_per_cell;
-  b.needed = address_space_now() + fixed_bytes + per_cell * static_cast<double>(b.cells) +
+  const double run = fixed_bytes + per_cell * static_cast<double>(b.cells);
+  b.needed = address_space_now() + run +
              static_cast<double>(threads > 1 ? threads - 1 : 0) * thread_stack_bytes();
+  // The model's arrays are all touched; the per-cell figures are address space, so this is an
+  // upper bound on what the run makes resident.
+  b.resident = resident_now() + run;
+  b.physical = read_physical_memory();
   struct rlimit limit {};
   if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
     b.allowed = static_cast<double>(limit.rlim_cur);
   return b;
 }
 
+namespace {
+
+bool over_address_space(const MemoryBudget& b) {
+  return b.allowed && *b.allowed < b.needed;
+}
+bool over_physical(const MemoryBudget& b) {
+  return b.physical.limit && *b.physical.limit < b.resident;
+}
+
+} // namespace
+
 std::string not_enough_memory(const MemoryBudget& b) {
-  std::string text = "not enough memory for a " + b.model + " run of " + std::to_string(b.cells) +
-                     " cells (" + megabytes(b.needed) + " MB needed";
+  const std::string run =
+      "not enough memory for a " + b.model + " run of " + std::to_string(b.cells) + " cells (";
+  if (over_physical(b) && !over_address_space(b))
+    return run + megabytes(b.resident) + " MB of memory needed, " + b.physical.limit_source + " " +
+           megabytes(*b.physical.limit) + " MB)";
+  std::string text = run + megabytes(b.needed) + " MB needed";
   if (b.allowed)
     text += ", the address-space limit (ulimit -v) allows " + megabytes(*b.allowed) + " MB";
   return text + ")";
 }
 
 void require_memory(const MemoryBudget& b) {
-  if (b.allowed && *b.allowed < b.needed)
+  if (over_address_space(b) || over_physical(b))
     throw MemoryError(not_enough_memory(b));
+}
+
+std::optional<std::string> memory_warning(const MemoryBudget& b) {
+  if (!b.physical.available || *b.physical.available >= b.resident)
+    return std::nullopt;
+  return "the run needs up to " + megabytes(b.resident) + " MB of memory and " +
+         megabytes(*b.physical.available) +
+         " MB are free now (MemAvailable): it may swap, and swapping slows every step";
 }
 
 } // namespace dunes

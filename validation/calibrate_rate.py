@@ -59,8 +59,10 @@ Reproduce (2 cores shared, about 40 min):
 import argparse
 import concurrent.futures as futures
 import csv
+import datetime
 import math
 import os
+import subprocess
 import sys
 import textwrap
 import tomllib
@@ -348,7 +350,7 @@ def markdown(rows, title):
     """One hypothesis: a-f developments (and reversals), g, h, i reversals, the CV."""
     lines = [f"### {title}", "",
              "| case | u* bed (m/s) | T_dev (s) | T_dev/t_c | Z (mm) | L (mm) | Z/L | measured "
-             "Z, L, Z/L | speed (mm/s) | speed T_dev/L | T_rev/T_dev | T_rev/t_c |",
+             "Z, L, Z/L | speed (mm/s) | distance in T_dev / L | T_rev/T_dev | T_rev/t_c |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in "abcdef":
         r = rows[c]
@@ -382,12 +384,96 @@ def markdown(rows, title):
     return "\n".join(lines)
 
 
+SECTION = os.path.join(flume.ROOT, "validation", "calibration.md")
+
+
+def table_commit(name):
+    """The commit that last wrote validation/calibration/rate_NAME.csv (its provenance)."""
+    done = subprocess.run(["git", "log", "-1", "--format=%h %cs", "--",
+                           os.path.join(TABLES, f"rate_{name}.csv")], cwd=flume.ROOT,
+                          capture_output=True, text=True)
+    return done.stdout.strip() or "not committed"
+
+
+def threshold_verdict(hyp):
+    """Which heaps hyp leaves below the transport threshold, against the flume's record."""
+    u_t = math.sqrt(flume.THRESHOLD_SHIELDS * (flume.DENSITY_RATIO - 1) * flume.GRAVITY *
+                    flume.DIAMETER)
+    cases = flume.study_cases()
+    still = [c for c in "abcdef" if hyp.below_threshold(cases[c]["ustar_m_s"])]
+    if not still:
+        return f"Under {hyp.name}, every heap's flat-bed u* is above u_t = {u_t:.4f} m/s."
+    moved = [c for c in still if c in MEASURED_OF]
+    return (f"Under {hyp.name}, heaps {', '.join(still)} have u*_bed = "
+            + ", ".join(f"{hyp.model_u_star(cases[c]['ustar_m_s']):.4f}" for c in still)
+            + f" m/s, below the beads' threshold u_t = {u_t:.4f} m/s (theta_t = "
+            f"{flume.THRESHOLD_SHIELDS}): they could not move at all."
+            + (f" The flume's heap{'s' if len(moved) > 1 else ''} {', '.join(moved)} did "
+               f"develop (measured as {', '.join(MEASURED_OF[c] for c in moved)})."
+               if moved else ""))
+
+
+def write_section():
+    """validation/calibration.md (section 13 of the report) from the CSV tables alone."""
+    path = lambda name: os.path.join(TABLES, f"rate_{name}.csv")
+    rows0 = flume.read_table(path("uncalibrated"))
+    text = ["## 13. One calibration of the transport rate\n",
+            f"Written by `validation/calibrate_rate.py` on {datetime.date.today().isoformat()} "
+            "from the tables in validation/calibration/ (the runs at 4096 cells that wrote them: "
+            "`nice -n 10 /usr/bin/python3 validation/calibrate_rate.py -j 2`, about 40 minutes "
+            "for (a) and two hours for (b) here); regenerate it, do not edit it. Tables as "
+            "committed: " + "; ".join(f"rate_{n}.csv {table_commit(n)}" for n in
+                                      ("uncalibrated", "mpm", "ushear_search", "ushear")
+                                      if os.path.exists(path(n))) + ".\n",
+            "The model's transport is too fast for this flume: uncalibrated, case c's heap "
+            f"develops in {rows0[TARGET_CASE]['T_dev_s']:.2f} s, the flume's in "
+            f"{TARGET_T_DEV:g} s. One number is calibrated on that one time; everything else "
+            "below is a prediction. Two hypotheses, each one number: (a) the rate prefactor, "
+            "the Meyer-Peter & Mueller coefficient C (physics.md §4.2; the flux scales with C, "
+            "the shapes do not change and time stretches by 8/C); (b) an effective bed shear "
+            "velocity u*_bed = r u* (the study's u* is a channel correlation's, not the bed's; "
+            "the threshold stays, so r changes the transport stage and with it the shapes). "
+            "The plateau window, sampling and guards scale with the slow-down S of each case "
+            "(module docstring of calibrate_rate.py). The calibrated scenes of (a) are "
+            "configs/flume/calibrated/.\n",
+            markdown(rows0, "Uncalibrated (C = 8, u*_bed = u*)")]
+    if os.path.exists(path("mpm")):
+        rows = flume.read_table(path("mpm"))
+        c_cal = rows[TARGET_CASE]["value"]
+        text.append(markdown(rows, f"(a) C = {c_cal:.4g} (case c: T_dev = "
+                                   f"{rows[TARGET_CASE]['T_dev_s']:.2f} s)"))
+        text.append(threshold_verdict(Hypothesis("mpm", c_cal)) + "\n")
+    if os.path.exists(path("ushear_search")):
+        with open(path("ushear_search")) as f:
+            evals = [(float(r["r"]), float(r["T_dev_s"])) for r in csv.DictReader(f)]
+        r_cal = min(evals, key=lambda e: abs(e[1] / TARGET_T_DEV - 1))[0]
+        text += [f"### (b) r = {r_cal:.5g}\n",
+                 "The search of r on case c (bisection, log-log interpolation): "
+                 + ", ".join(f"r = {r:.5f}: {t:.2f} s" for r, t in sorted(evals)) + ".\n",
+                 threshold_verdict(Hypothesis("ushear", r_cal)) + "\n"]
+        if os.path.exists(path("ushear")):
+            text.append(markdown(flume.read_table(path("ushear")), f"(b) predictions, r = "
+                                                                     f"{r_cal:.5g}"))
+        else:
+            text.append("The other cases under (b) are not tabulated in this report: "
+                        "`validation/calibrate_rate.py --hypotheses ushear` runs them and "
+                        "writes rate_ushear.csv.\n")
+    text.append("**Which hypothesis the data favour.** (b) leaves the heaps at the lowest u* "
+                "below the transport threshold, where the flume's heap developed; (a) moves "
+                "every heap and keeps the developed shapes of the uncalibrated model, which "
+                "match g, h, i (section 4). The data favour (a); the mechanism study "
+                "(section 9) runs at its C.\n")
+    with open(SECTION, "w") as f:
+        f.write("\n".join(text))
+    print(f"calibrate_rate: wrote {SECTION}")
+
+
 def read_value(name):
     rows = flume.read_table(os.path.join(TABLES, f"rate_{name}.csv"))
     return rows[TARGET_CASE]["value"]
 
 
-def main():
+def main(argv=None):
     global OUT_ROOT, TABLES
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dunes", default=flume.DEFAULT_DUNES)
@@ -404,12 +490,17 @@ def main():
                     "value from validation/calibration/rate_HYP.csv")
     ap.add_argument("--window-check", action="store_true",
                     help="also run case c at the calibrated C with the window kept at 1 t_c")
-    args = ap.parse_args()
+    ap.add_argument("--section-only", action="store_true",
+                    help="only write validation/calibration.md from the CSV tables")
+    args = ap.parse_args(argv)
     OUT_ROOT, TABLES = args.out, args.tables
     os.makedirs(TABLES, exist_ok=True)
     if args.write_configs:
         write_configs(Hypothesis(args.write_configs, read_value(args.write_configs)),
                       os.path.join(flume.ROOT, "configs", "flume", "calibrated"))
+        return
+    if args.section_only:
+        write_section()
         return
     wanted = args.hypotheses.split(",")
 
@@ -457,6 +548,7 @@ def main():
               f"T_dev = {rows[TARGET_CASE]['T_dev_s']:.2f} s (target 76 s)\n")
         print("search: " + ", ".join(f"r={r:.5f}: {t:.2f} s" for r, t in sorted(evals)) + "\n")
         print(markdown(rows, f"(b) r = {r_cal:.5g}"))
+    write_section()
 
 
 if __name__ == "__main__":

@@ -249,7 +249,35 @@ def summary(all_rows, study):
             f"{min(residuals):.1f} % to {max(residuals):+.1f} % (§4; A, B and slope_mu were "
             "calibrated on these dunes).\n"
             f"- The largest mass error of any run is {mass:.1e} (§5).\n"
+            + calibration_line() + mechanisms_line()
             + ("" if barchan_done() else "- The barchan section is pending (§8).\n"))
+
+
+def calibration_line():
+    """The calibrated rate (a) and its prediction of the 1 kg heaps, from its stored table."""
+    path = os.path.join(VALIDATION, "calibration", "rate_mpm.csv")
+    if not os.path.exists(path):
+        return ""
+    rows = flume.read_table(path)
+    return (f"- Calibrated on case c's 76 s alone, the rate prefactor C = {rows['c']['value']:g} "
+            "(against 8) predicts T_dev = " + ", ".join(
+                f"{c} {rows[c]['T_dev_s']:.0f} s" for c in "abdef" if c in rows)
+            + "; an effective bed u* instead leaves the heaps at u* = 0.050 m/s below "
+            "threshold (§13).\n")
+
+
+def mechanisms_line():
+    """Which mechanism configurations give a second rise of Z/L in reversal (§9)."""
+    path = os.path.join(flume.ROOT, "out", "mechanisms_nx2048", "summary.csv")
+    if not os.path.exists(path):
+        return ""
+    rows = flume.read_table(path, key=("config", "case"))
+    configs = sorted({k[0] for k in rows})
+    second = sorted({k[0] for k, r in rows.items()
+                     if str(r.get("rev_stages_Z_over_L", "")).count("rise") >= 2})
+    return (f"- Reversal mechanisms (§9, {len(configs)} configurations x a-f): a second rise "
+            "of Z/L in reversal (the flume's stage iii) in "
+            + (", ".join(second) if second else "no configuration and no case") + ".\n")
 
 
 def section_tc(ref, study):
@@ -549,6 +577,11 @@ def section_barchan_mechanisms():
                             "barchan", "--mechanisms", "barchan_mechanisms.py")
 
 
+def section_calibration():
+    return included_section("calibration", "13. One calibration of the transport rate",
+                            "--calibration", "calibrate_rate.py")
+
+
 def section_subaqueous():
     """Sections 10 and 11: the model's minimal barchan and the subaqueous barchan's reversal
     against its 2D counterpart (run_all --subaqueous)."""
@@ -596,7 +629,8 @@ def main(resolutions):
         COLLAPSE_SECTION,
         section_developed(ref, study), section_static_and_mass(ref),
         section_convergence(all_rows), section_ci(all_rows), section_barchan(),
-        section_mechanisms(), section_subaqueous(), section_barchan_mechanisms()]
+        section_mechanisms(), section_subaqueous(), section_barchan_mechanisms(),
+        section_calibration()]
     with open(os.path.join(VALIDATION, "REPORT.md"), "w") as f:
         f.write("\n".join(parts))
     print(f"report: wrote {os.path.join(VALIDATION, 'REPORT.md')}")

@@ -168,6 +168,8 @@ int main(int argc, char** argv) {
     // Before the model, its FFTW plans and the output exist: they do not fail cleanly.
     budget = dunes::memory_budget(scene.params.model, threads);
     dunes::require_memory(*budget);
+    if (const auto warning = dunes::memory_warning(*budget); warning && !quiet)
+      std::fprintf(stderr, "dunes: warning: %s\n", warning->c_str());
     dunes::set_worker_threads(threads); // their stacks are in the budget
     std::signal(SIGINT, on_stop_signal);
     std::signal(SIGTERM, on_stop_signal);
