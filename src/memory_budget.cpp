@@ -2,6 +2,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -136,6 +137,32 @@ std::string not_enough_memory(const MemoryBudget& b) {
 void require_memory(const MemoryBudget& b) {
   if (over_address_space(b) || over_physical(b))
     throw MemoryError(not_enough_memory(b));
+}
+
+void require_memory_together(std::vector<MemoryBudget> budgets, unsigned jobs) {
+  if (budgets.empty())
+    return;
+  std::sort(budgets.begin(), budgets.end(),
+            [](const auto& a, const auto& b) { return a.resident > b.resident; });
+  require_memory(budgets.front()); // the largest alone, with its own message
+  const PhysicalMemory& physical = budgets.front().physical;
+  const std::size_t at_once = std::min<std::size_t>(std::max(1u, jobs), budgets.size());
+  double together = 0.0, fitting = 0.0;
+  std::size_t fit = 0;
+  for (std::size_t k = 0; k < at_once; ++k) {
+    together += budgets[k].resident;
+    if (physical.limit && together <= *physical.limit) {
+      fitting = together;
+      fit = k + 1;
+    }
+  }
+  if (!physical.limit || together <= *physical.limit)
+    return;
+  throw MemoryError("not enough memory for " + std::to_string(at_once) +
+                    " runs at once (the largest " + std::to_string(at_once) + " need " +
+                    megabytes(together) + " MB of memory, " + physical.limit_source + " " +
+                    megabytes(*physical.limit) + " MB); " + std::to_string(fit) + " at once fit (" +
+                    megabytes(fitting) + " MB): -j " + std::to_string(fit));
 }
 
 std::optional<std::string> memory_warning(const MemoryBudget& b) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "dunes/app/memory_budget.hpp"
 #include "scratch_files.hpp"
@@ -137,4 +138,32 @@ TEST(MemoryBudget, ASmallRunFitsThisMachineAndItsBudgetCountsWhatIsResidentNow) 
   const auto b = dunes::memory_budget(params, 1);
   EXPECT_GT(b.resident, 1024 * 540.0);
   EXPECT_NO_THROW(dunes::require_memory(b));
+}
+
+TEST(MemoryBudget, RunsAtOnceThatDoNotFitTogetherAreRefusedWithTheJobsThatFit) {
+  const dunes::PhysicalMemory p{10.0 * GiB, "this machine has", 10.0 * GiB};
+  const std::vector<dunes::MemoryBudget> runs{budget_of(1.0 * GiB, p), budget_of(4.0 * GiB, p),
+                                              budget_of(4.0 * GiB, p), budget_of(3.0 * GiB, p)};
+  EXPECT_NO_THROW(dunes::require_memory_together(runs, 2)); // 4 + 4 GiB
+  try {
+    dunes::require_memory_together(runs, 3); // 4 + 4 + 3 GiB
+    FAIL() << "three runs of 11 GiB together were let start on 10 GiB";
+  } catch (const dunes::MemoryError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "not enough memory for 3 runs at once (the largest 3 need 11264 MB of memory, this "
+              "machine has 10240 MB); 2 at once fit (8192 MB): -j 2");
+  }
+  EXPECT_NO_THROW(dunes::require_memory_together({budget_of(4.0 * GiB, p)}, 8)); // one to run
+}
+
+TEST(MemoryBudget, ARunTooLargeAloneIsRefusedWithItsOwnMessage) {
+  const dunes::PhysicalMemory p{2.0 * GiB, "this machine has", 2.0 * GiB};
+  try {
+    dunes::require_memory_together({budget_of(1.0 * GiB, p), budget_of(3.0 * GiB, p)}, 1);
+    FAIL() << "a run of 3 GiB was let start on 2 GiB";
+  } catch (const dunes::MemoryError& e) {
+    EXPECT_NE(std::string(e.what()).find("(3072 MB of memory needed, this machine has 2048 MB)"),
+              std::string::npos)
+        << e.what();
+  }
 }

@@ -13,6 +13,7 @@
 #include <netcdf.h>
 
 #include "cli_runner.hpp"
+#include "dunes/app/memory_budget.hpp"
 #include "dunes/app/run.hpp"
 #include "dunes/app/sweep.hpp"
 #include "dunes/io/checkpoint.hpp"
@@ -414,4 +415,30 @@ TEST(SweepRun, CommandLineSetReachesEveryWorker) {
   EXPECT_NE(bad.output.find("[grid] nx = 3: out of range; allowed: an integer in"),
             std::string::npos)
       << bad.output;
+}
+
+// Members of 2^24 cells of a full 3D bed (about 10 GB each), as many at once as this machine
+// cannot hold together: refused before any member runs, with the -j that fits.
+TEST(SweepRun, MembersThatCannotFitTheMachineTogetherAreRefusedBeforeAnyRuns) {
+  const auto limit = dunes::read_physical_memory().limit;
+  if (!limit)
+    GTEST_SKIP() << "this machine does not say how much memory it has";
+  const int jobs = static_cast<int>(*limit / (650.0 * (1u << 24))) + 1;
+  if (jobs > 32)
+    GTEST_SKIP() << "this machine holds 32 members of 2^24 cells at once";
+  const auto dir = scratch("cli_memory");
+  std::string values;
+  for (int k = 0; k < jobs; ++k)
+    values += (k ? ", " : "") + std::to_string(0.1 + 0.01 * k);
+  std::ofstream(dir / "sweep.toml")
+      << "scene = \"tiny.toml\"\noutput_dir = \"" + (dir / "out").string() +
+             "\"\n[[axis]]\nkey = \"flow.u_star\"\nvalues = [" + values + "]\n";
+  const auto r = run_cli("sweep " + (dir / "sweep.toml").string() + " -j " + std::to_string(jobs) +
+                         " --set grid.nx=4096 --set slices.ny=4096 --set slices.shear=full");
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("not enough memory for " + std::to_string(jobs) + " runs at once"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(" at once fit ("), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
 }

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "dunes/app/memory_budget.hpp"
 #include "dunes/io/netcdf.hpp"
 #include "dunes/io/scene.hpp"
 
@@ -146,6 +147,16 @@ int finish_sweep(const SweepPlan& plan, const std::vector<sweep::Result>& result
   return status;
 }
 
+// The members still to run, `jobs` at a time in processes of their own, before any starts: a
+// sweep whose largest members would not fit the machine together is refused with the -j that fits.
+void require_sweep_memory(const SweepPlan& plan, unsigned jobs) {
+  std::vector<MemoryBudget> budgets;
+  for (std::size_t m : still_to_run(plan))
+    budgets.push_back(
+        memory_budget(load_scene(plan.spec.scene_path, plan.members[m].overrides).params.model, 1));
+  require_memory_together(std::move(budgets), jobs);
+}
+
 const volatile std::sig_atomic_t& install_stop_handlers() {
   struct sigaction action {};
   action.sa_handler = on_stop;
@@ -179,6 +190,8 @@ int run_sweep_command(const SweepOptions& o, int argc, char** argv) {
   }
   try {
     const SweepPlan plan = plan_sweep(o);
+    if (o.member < 0 && !o.gather)
+      require_sweep_memory(plan, o.jobs);
     const auto& stop = install_stop_handlers();
     std::filesystem::create_directories(plan.spec.output_dir); // members and logs go there
     if (o.member >= 0) { // a worker, or one member run by hand

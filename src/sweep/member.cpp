@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "dunes/app/memory_budget.hpp"
 #include "dunes/app/run.hpp"
 #include "dunes/app/sweep.hpp"
 #include "dunes/io/checkpoint.hpp"
@@ -148,6 +149,7 @@ Result run_member(const Spec& spec, const Member& member, std::size_t members,
   Result r;
   try {
     const Scene scene = load_scene(spec.scene_path, member.overrides);
+    require_memory(memory_budget(scene.params.model, 1)); // before its files: a clean failure
     RunOptions options;
     options.output_path = part;
     options.overwrite = true; // a .part is what an interrupted attempt left

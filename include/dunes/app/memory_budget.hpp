@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "dunes/base/params.hpp"
 
@@ -53,6 +54,10 @@ std::string not_enough_memory(const MemoryBudget& budget);
 // Throws MemoryError when the budget does not fit under the process's address-space limit or its
 // physical memory.
 void require_memory(const MemoryBudget& budget);
+
+// Runs in `jobs` processes at once (a sweep's workers): throws MemoryError when the `jobs`
+// largest budgets together exceed the physical memory, saying how many at once would fit.
+void require_memory_together(std::vector<MemoryBudget> budgets, unsigned jobs);
 
 // A warning when the run fits the machine but not what is free on it now (it may swap); none
 // otherwise.
