@@ -41,6 +41,24 @@ cplx omega_discrete(const LinearBed& bed, cplx shear_symbol, double k, double dx
   return -I * (1.0 - z) * beta * S / (dx * (1.0 - (1.0 - beta) * z));
 }
 
+cplx omega_continuous(const LinearBed3D& bed, cplx tau_x, cplx tau_y, double kx, double ky) {
+  const LinearBed& b = bed.streamwise;
+  // Both parts of the saturated flux relax along x; the lateral slope flux -D dh/dy does not.
+  const cplx saturated = kx * b.Q_tau * (tau_x - I * kx * b.slope_term) + ky * bed.q_s0 * tau_y;
+  return saturated / (1.0 + I * kx * b.L_sat) - I * bed.diffusivity * ky * ky;
+}
+
+cplx omega_discrete(const LinearBed3D& bed, cplx tau_x, cplx tau_y, double kx, double ky, double dx,
+                    double dy, double beta) {
+  const cplx z = std::exp(-I * kx * dx);
+  const cplx relaxed = beta / (1.0 - (1.0 - beta) * z); // face i + 1/2 over q_s of cell i
+  const cplx lateral_at_cells = 0.5 * (1.0 + z) * relaxed * bed.q_s0 * tau_y;
+  const double central = std::sin(ky * dy) / dy;
+  const double second = (2.0 - 2.0 * std::cos(ky * dy)) / (dy * dy);
+  return omega_discrete(bed.streamwise, tau_x, kx, dx, beta) + central * lateral_at_cells -
+         I * bed.diffusivity * second;
+}
+
 double spectral_radius(const LinearBed& bed, std::size_t n, double dx, double beta) {
   double r = 0.0;
   const double dk = 2.0 * std::numbers::pi / (static_cast<double>(n) * dx);

@@ -1,6 +1,7 @@
 #pragma once
 // Linear stability of a flat sand bed, physics.md §6: the continuous dispersion relation (§6.1),
-// the exact one of the discrete scheme (§6.3), and from it the explicit step limit.
+// the exact one of the discrete scheme (§6.3), and from it the explicit step limit; the same two
+// for oblique modes under the full 3D closure (§6.5).
 #include <complex>
 #include <cstddef>
 
@@ -30,6 +31,29 @@ std::complex<double> omega_discrete(const LinearBed& bed, double k, double dx, d
 // streamwise part of a 2D kernel's mode (bed.A and bed.B are then unused).
 std::complex<double> omega_discrete(const LinearBed& bed, std::complex<double> shear_symbol,
                                     double k, double dx, double beta);
+
+// A flat bed under the full 3D closure (§6.5): the streamwise bed of §6.1 (its A and B unused:
+// the 2D symbol takes their place), the flat bed's saturated flux q_s0 (m^2/s), which the lateral
+// part of the stress deflects, and the lateral slope diffusivity D (m^2/s; 0 without transverse
+// coupling).
+struct LinearBed3D {
+  LinearBed streamwise;
+  double q_s0;
+  double diffusivity;
+};
+
+// omega(kx, ky) of §6.5 for h ~ exp(i(kx x + ky y - omega t)), flow in +x, given the 2D shear
+// symbol at the mode (tau_hat_x and tau_hat_y over h, 1/m): growth rate Im, speed along x Re/kx.
+std::complex<double> omega_continuous(const LinearBed3D& bed, std::complex<double> tau_x,
+                                      std::complex<double> tau_y, double kx, double ky);
+
+// The same for the discrete scheme of §6.5 on a grid of spacings dx, dy: §6.3 along x, the
+// lateral flux relaxed with the same weight beta and taken to the cells as the mean of their two
+// faces, then to the y-faces (upwind by its sign, which for one mode is the mean of the two
+// cells), and the lateral diffusion by central differences.
+std::complex<double> omega_discrete(const LinearBed3D& bed, std::complex<double> tau_x,
+                                    std::complex<double> tau_y, double kx, double ky, double dx,
+                                    double dy, double beta);
 
 // Largest |omega| over the modes of an n-cell grid: the spectral radius of the linearised
 // operator dh/dt = L h, which bounds the explicit step.

@@ -1,0 +1,216 @@
+// V11 (physics.md §6.5): the full 3D closure on oblique sinusoids. The model's response to a
+// small mode h = 1 m + a cos(kx x + ky y) is the discrete relation of §6.5 for every angle of the
+// wave vector, both kernels, every transverse law and both relaxation schemes; on finer grids it
+// converges to the continuous relation, which is that of Gadal et al. (2019) for the geometrical
+// kernel.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+#include "dunes/model/model.hpp"
+#include "dunes/physics/saturation.hpp"
+#include "dunes/physics/shear2d.hpp"
+#include "dunes/physics/stability.hpp"
+#include "dunes/physics/weng.hpp"
+
+using namespace dunes;
+using cplx = std::complex<double>;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+constexpr double L_s = 12.65e-3; // m, the flume's saturation length (physics.md §9.1)
+
+struct Case {
+  std::size_t nx, ny;
+  double length, width; // m
+  int mx, my;           // the mode: kx = 2 pi mx / length, ky = 2 pi my / width
+  FullShearKernel kernel = FullShearKernel::geometrical;
+  Coupling coupling = Coupling::none;
+  SaturationScheme scheme = SaturationScheme::exponential;
+};
+
+struct Measured {
+  cplx model, discrete, continuous;
+  double angle_deg; // of the wave vector to x
+};
+
+ModelParams full_bed(const Case& c) {
+  ModelParams p;
+  p.grid = {c.nx, c.length, Boundary::periodic};
+  p.flow.u_star = 0.05;
+  // r = u*/u_t = 2: the threshold Shields number a quarter of the flow's (as V4).
+  const double theta = p.flow.density * 0.05 * 0.05 /
+                       ((p.grains.density - p.flow.density) * 9.81 * p.grains.diameter);
+  p.transport.threshold_shields = theta / 4.0;
+  p.transport.saturation_length = L_s;
+  p.transport.slope_mu = 0.6;
+  p.transport.scheme = c.scheme;
+  p.shear.bubble = false;
+  p.shear.full_kernel = c.kernel;
+  p.slices = {c.ny, c.width, true, c.coupling, 2e-6};
+  p.slices.full_shear = true;
+  return p;
+}
+
+// omega of the model from its tendency, d h^/dt = -i omega h^, and of §6.5's two relations.
+Measured measure(const Case& c) {
+  const ModelParams p = full_bed(c);
+  SlicedModel model(p, std::vector<double>(c.nx * c.ny, 0.0));
+  const double dx = c.length / static_cast<double>(c.nx), dy = c.width / static_cast<double>(c.ny);
+  const double kx = 2 * pi * c.mx / c.length, ky = 2 * pi * c.my / c.width;
+  const double a = 1e-6 * L_s; // a |k| ~ 1e-6
+  auto phase = [&](std::size_t i, std::size_t j) {
+    return kx * model.grid().x_centre(i) + ky * (static_cast<double>(j) + 0.5) * dy;
+  };
+  std::vector<double> h(c.nx * c.ny), q(model.flux_size()), rate(c.nx * c.ny);
+  for (std::size_t j = 0; j < c.ny; ++j)
+    for (std::size_t i = 0; i < c.nx; ++i)
+      h[j * c.nx + i] = 1.0 + a * std::cos(phase(i, j));
+  model.face_fluxes(h, 0.0, q);
+  model.tendency(q, rate);
+  cplx projection = 0.0;
+  for (std::size_t j = 0; j < c.ny; ++j)
+    for (std::size_t i = 0; i < c.nx; ++i)
+      projection += rate[j * c.nx + i] * std::exp(cplx(0.0, -phase(i, j)));
+  projection *= 2.0 / (static_cast<double>(c.nx * c.ny) * a);
+
+  const Scales s = model.scales();
+  LinearBed3D bed{model.linear_bed(), model.saturated_flux()(s.tau0, 0.0), 0.0};
+  bed.streamwise.Q_tau = s.tau0 * model.saturated_flux().derivative(s.tau0);
+  if (c.coupling == Coupling::linear)
+    bed.diffusivity = p.slices.diffusivity;
+  else if (c.coupling == Coupling::flux_proportional) // q_y = -q (u_t/u*) dh/dy / mu
+    bed.diffusivity = bed.q_s0 * s.u_threshold / (p.flow.u_star * p.transport.slope_mu);
+  const ShearSymbol symbol = c.kernel == FullShearKernel::weng
+                                 ? weng_symbol(kx, ky, s.roughness_length)
+                                 : geometrical_symbol(kx, ky, p.shear.A, p.shear.B);
+  const SaturationSettings sat{dx / s.saturation_length, c.scheme, 1.0};
+  Measured m;
+  m.model = cplx(0.0, 1.0) * projection;
+  m.discrete = omega_discrete(bed, symbol.x, symbol.y, kx, ky, dx, dy, relaxation_weight(sat));
+  m.continuous = omega_continuous(bed, symbol.x, symbol.y, kx, ky);
+  m.angle_deg = std::atan2(ky, kx) * 180.0 / pi;
+  return m;
+}
+
+double relative(cplx a, cplx b) {
+  return std::abs(a - b) / std::abs(b);
+}
+
+// A square-celled box of 128 x 64 cells, dx = L_s/4: modes at several angles, both signs of ky.
+Case oblique(int mx, int my) {
+  return {128, 64, 128 * L_s / 4, 64 * L_s / 4, mx, my};
+}
+
+} // namespace
+
+TEST(V11, TheFullModelsResponseToAnObliqueModeIsTheDiscreteRelation) {
+  for (auto [mx, my] : {std::pair{4, 0}, {4, 1}, {4, 2}, {3, -2}, {2, 3}, {1, 4}, {6, 6}}) {
+    for (auto kernel : {FullShearKernel::geometrical, FullShearKernel::weng}) {
+      Case c = oblique(mx, my);
+      c.kernel = kernel;
+      const Measured m = measure(c);
+      const double rel = relative(m.model, m.discrete);
+      std::printf("V11 discrete: mode (%d, %d) at %5.1f deg, %s kernel: omega = %.8e %+.8ei, "
+                  "relative error %.2e\n",
+                  mx, my, m.angle_deg, kernel == FullShearKernel::weng ? "Weng" : "geometrical",
+                  m.model.real(), m.model.imag(), rel);
+      EXPECT_LT(rel, 1e-5) << "mode (" << mx << ", " << my << ")";
+    }
+  }
+}
+
+TEST(V11, TheDiscreteRelationHoldsWithEveryTransverseLawAndBothRelaxations) {
+  for (auto coupling : {Coupling::none, Coupling::linear, Coupling::flux_proportional})
+    for (auto scheme : {SaturationScheme::exponential, SaturationScheme::implicit_upwind}) {
+      Case c = oblique(4, 3);
+      c.coupling = coupling;
+      c.scheme = scheme;
+      const Measured m = measure(c);
+      const double rel = relative(m.model, m.discrete);
+      std::printf("V11 discrete: law %d, scheme %d: sigma %.6e (relation %.6e), relative error "
+                  "%.2e\n",
+                  int(coupling), int(scheme), m.model.imag(), m.discrete.imag(), rel);
+      EXPECT_LT(rel, 1e-5);
+    }
+}
+
+TEST(V11, TheLateralStressMovesTheModeAcrossTheSlicesByItsOwnPart) {
+  // Against the streamwise relation of §6.3 alone, an oblique mode differs by the lateral
+  // flux's term: the y part is not a negligible correction, so the tests above see it.
+  const Measured m = measure(oblique(4, 4));
+  const Case c = oblique(4, 4);
+  const ModelParams p = full_bed(c);
+  SlicedModel model(p, std::vector<double>(c.nx * c.ny, 0.0));
+  const Scales s = model.scales();
+  LinearBed bed = model.linear_bed();
+  bed.Q_tau = s.tau0 * model.saturated_flux().derivative(s.tau0);
+  const double kx = 2 * pi * c.mx / c.length, ky = 2 * pi * c.my / c.width;
+  const ShearSymbol symbol = geometrical_symbol(kx, ky, p.shear.A, p.shear.B);
+  const double dx = c.length / static_cast<double>(c.nx);
+  const SaturationSettings sat{dx / s.saturation_length, c.scheme, 1.0};
+  const cplx streamwise_only = omega_discrete(bed, symbol.x, kx, dx, relaxation_weight(sat));
+  EXPECT_GT(relative(m.model, streamwise_only), 0.05);
+}
+
+TEST(V11, TheModelConvergesToTheContinuousRelationAtEveryAngle) {
+  // A fixed physical wave, |k| L_s near the fastest-growing 0.26, on grids refined by 2: the
+  // error falls as dx^2 (by 4 at each halving).
+  for (auto [mx, my] : {std::pair{2, 0}, {2, 1}, {1, 2}}) {
+    double previous = 0.0;
+    for (std::size_t n : {32, 64, 128, 256}) {
+      const double box = 2 * 25 * L_s; // two waves of 25 L_s along x
+      Case c{n, n, box, box, mx, my};
+      const Measured m = measure(c);
+      const double err = relative(m.model, m.continuous);
+      std::printf("V11 continuous: mode (%d, %d) at %4.1f deg, dx = L_s/%.2f: relative error "
+                  "%.3e (growth %.5e 1/s)\n",
+                  mx, my, m.angle_deg, L_s / (box / static_cast<double>(n)), err, m.model.imag());
+      if (previous > 0.0) {
+        EXPECT_LT(err, 0.35 * previous);
+      }
+      previous = err;
+    }
+    EXPECT_LT(previous, 1e-3);
+  }
+}
+
+TEST(V11, TheContinuousRelationIsGadalEtAlsWithoutTheLateralSlopeTerm) {
+  // Gadal, Narteau, Courrech du Pont, Rozier & Claudin (2019), J. Fluid Mech. 862, 490, for a
+  // flux linear in tau (q_s0 = (1 - 1/r^2) Q_tau), lengths in L_sat and times in L_sat^2/Q_tau:
+  // omega = k^2 (cos a (ax + i bx) + sin a (ay + i by)) / (1 + i k cos a), with the hydrodynamic
+  // coefficients of the geometrical kernel Ax = A0 cos^2 a, Ay = (A0/2) cos a sin a and the same
+  // for B, ax = Ax, bx = Bx - cos a / (mu r^2), ay = (1 - 1/r^2) Ay, by = (1 - 1/r^2) By; their
+  // lateral slope term, -(1 - 1/r^2) sin a / (mu r) in by, is left out here (the model adds it
+  // outside the relaxation, §6.5).
+  const double A = 3.5, B = 2.0 / 3.5, r = 2.0, mu = 0.63;
+  const LinearBed3D bed{{A, B, 1.0, 1.0, 1.0 / (mu * r * r)}, 1.0 - 1.0 / (r * r), 0.0};
+  for (double k : {0.1, 0.3, 0.6})
+    for (double angle_deg : {-60.0, -20.0, 0.0, 30.0, 45.0, 75.0}) {
+      const double a = angle_deg * pi / 180.0, ca = std::cos(a), sa = std::sin(a);
+      const double ax = A * ca * ca, bx = A * B * ca * ca - ca / (mu * r * r);
+      const double ay = (1 - 1 / (r * r)) * (A / 2) * ca * sa;
+      const double by = (1 - 1 / (r * r)) * (A * B / 2) * ca * sa;
+      const cplx gadal = k * k * (ca * cplx(ax, bx) + sa * cplx(ay, by)) / (1.0 + cplx(0, k * ca));
+      const ShearSymbol s = geometrical_symbol(k * ca, k * sa, A, B);
+      const cplx ours = omega_continuous(bed, s.x, s.y, k * ca, k * sa);
+      EXPECT_NEAR(ours.real(), gadal.real(), 1e-12) << "k " << k << ", angle " << angle_deg;
+      EXPECT_NEAR(ours.imag(), gadal.imag(), 1e-12) << "k " << k << ", angle " << angle_deg;
+    }
+}
+
+TEST(V11, ForAModeAlongTheFlowTheRelationsAreThoseOfTheProfile) {
+  const Measured m = measure(oblique(4, 0));
+  const Case c = oblique(4, 0);
+  SlicedModel model(full_bed(c), std::vector<double>(c.nx * c.ny, 0.0));
+  LinearBed bed = model.linear_bed();
+  bed.Q_tau = model.scales().tau0 * model.saturated_flux().derivative(model.scales().tau0);
+  const double kx = 2 * pi * c.mx / c.length;
+  EXPECT_NEAR(std::abs(m.continuous - omega_continuous(bed, kx)), 0.0,
+              1e-12 * std::abs(m.continuous));
+}
