@@ -20,6 +20,11 @@ namespace {
 // with a fifth more, so that a run the check lets start does not fail later.
 constexpr double full_bytes_per_cell = 650.0;
 constexpr double sliced_bytes_per_cell = 540.0;
+// The measured figures themselves bound what a run makes resident (every array is touched, and
+// resident memory is at most the address space): the physical check uses them without the
+// margin, so that it refuses no run that would fit.
+constexpr double full_measured_bytes_per_cell = 543.0;
+constexpr double sliced_measured_bytes_per_cell = 451.0;
 // What a run adds whatever its size (HDF5's and netCDF's state, the scene, the summaries:
 // 11 MB measured), with room.
 constexpr double fixed_bytes = 24.0 * 1024 * 1024;
@@ -74,6 +79,53 @@ std::string megabytes(double bytes) {
   return text;
 }
 
+// The smallest limit of `file` in the cgroup directory `base` + `path` and every one above it up
+// to `base`: a process is held by the tightest of its cgroup and its ancestors (a batch job's
+// cgroup inside a slice, a container's inside the machine's).
+std::optional<double> tightest_limit(const std::string& base, std::string path,
+                                     const std::string& file) {
+  std::optional<double> tightest;
+  while (true) {
+    if (const auto limit = cgroup_limit(base + path + "/" + file))
+      tightest = tightest ? std::min(*tightest, *limit) : *limit;
+    if (path.empty() || path == "/")
+      return tightest;
+    path.erase(path.find_last_of('/')); // the parent ("/a/b" -> "/a", "/a" -> "")
+  }
+}
+
+// The memory limit of this process's cgroups, v2 (the "0::PATH" line of proc/self/cgroup, file
+// memory.max) and v1 (the line naming the memory controller, file memory.limit_in_bytes), each
+// walked up to its mount; without proc/self/cgroup, the mounts' own files.
+std::optional<double> cgroup_memory_limit(const std::string& root) {
+  const std::string v2 = root + "/sys/fs/cgroup", v1 = root + "/sys/fs/cgroup/memory";
+  std::ifstream cgroups(root + "/proc/self/cgroup");
+  std::optional<double> tightest;
+  auto take = [&](std::optional<double> limit) {
+    if (limit)
+      tightest = tightest ? std::min(*tightest, *limit) : *limit;
+  };
+  std::string line;
+  bool listed = false;
+  while (std::getline(cgroups, line)) {
+    const auto first = line.find(':'), second = line.find(':', first + 1);
+    if (first == std::string::npos || second == std::string::npos)
+      continue;
+    listed = true;
+    const std::string controllers = line.substr(first + 1, second - first - 1);
+    const std::string path = line.substr(second + 1);
+    if (controllers.empty())
+      take(tightest_limit(v2, path, "memory.max"));
+    else if (("," + controllers + ",").find(",memory,") != std::string::npos)
+      take(tightest_limit(v1, path, "memory.limit_in_bytes"));
+  }
+  if (!listed) {
+    take(cgroup_limit(v2 + "/memory.max"));
+    take(cgroup_limit(v1 + "/memory.limit_in_bytes"));
+  }
+  return tightest;
+}
+
 } // namespace
 
 PhysicalMemory read_physical_memory(const std::string& root) {
@@ -81,9 +133,7 @@ PhysicalMemory read_physical_memory(const std::string& root) {
   m.limit = kilobytes_of(root + "/proc/meminfo", "MemTotal:");
   m.limit_source = "this machine has";
   m.available = kilobytes_of(root + "/proc/meminfo", "MemAvailable:");
-  auto cgroup = cgroup_limit(root + "/sys/fs/cgroup/memory.max");
-  if (!cgroup)
-    cgroup = cgroup_limit(root + "/sys/fs/cgroup/memory/memory.limit_in_bytes");
+  const auto cgroup = cgroup_memory_limit(root);
   if (cgroup && (!m.limit || *cgroup < *m.limit)) {
     m.limit = cgroup;
     m.limit_source = "the cgroup memory limit allows";
@@ -96,14 +146,13 @@ MemoryBudget memory_budget(const ModelParams& p, int threads) {
   const std::size_t ny = p.slices.ny;
   b.cells = p.grid.nx * ny;
   b.model = ny <= 1 ? "profile" : p.slices.full_shear ? "full 3D" : "sliced";
-  const double per_cell =
-      ny > 1 && p.slices.full_shear ? full_bytes_per_cell : sliced_bytes_per_cell;
-  const double run = fixed_bytes + per_cell * static_cast<double>(b.cells);
-  b.needed = address_space_now() + run +
+  const bool full = ny > 1 && p.slices.full_shear;
+  const double cells = static_cast<double>(b.cells);
+  b.needed = address_space_now() + fixed_bytes +
+             (full ? full_bytes_per_cell : sliced_bytes_per_cell) * cells +
              static_cast<double>(threads > 1 ? threads - 1 : 0) * thread_stack_bytes();
-  // The model's arrays are all touched; the per-cell figures are address space, so this is an
-  // upper bound on what the run makes resident.
-  b.resident = resident_now() + run;
+  b.resident = resident_now() + fixed_bytes +
+               (full ? full_measured_bytes_per_cell : sliced_measured_bytes_per_cell) * cells;
   b.physical = read_physical_memory();
   struct rlimit limit {};
   if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)

@@ -39,6 +39,15 @@ struct FakeMachine {
     fs::create_directories(root / "sys" / "fs" / "cgroup" / "memory");
     write_file(root / "sys" / "fs" / "cgroup" / "memory" / "memory.limit_in_bytes", limit + "\n");
   }
+  // The process's cgroups (proc/self/cgroup) and a limit file at `dir` under the mount.
+  void cgroups(const std::string& lines) const {
+    fs::create_directories(root / "proc" / "self");
+    write_file(root / "proc" / "self" / "cgroup", lines);
+  }
+  void limit_at(const fs::path& dir, const std::string& file, const std::string& value) const {
+    fs::create_directories(root / dir);
+    write_file(root / dir / file, value + "\n");
+  }
   dunes::PhysicalMemory read() const { return dunes::read_physical_memory(root.string()); }
 };
 
@@ -166,4 +175,25 @@ TEST(MemoryBudget, ARunTooLargeAloneIsRefusedWithItsOwnMessage) {
               std::string::npos)
         << e.what();
   }
+}
+
+TEST(MemoryBudget, ALimitOnTheProcesssOwnV1CgroupBelowTheMountIsFound) {
+  const FakeMachine m("dunes_memory_v1_nested");
+  m.meminfo(16.0 * 1024 * 1024, 12.0 * 1024 * 1024);
+  m.cgroups("4:memory:/batch/job_7\n1:cpu:/\n0::/\n");
+  m.cgroup_v1("9223372036854771712"); // the mount's root: no limit
+  m.limit_at("sys/fs/cgroup/memory/batch", "memory.limit_in_bytes", "9223372036854771712");
+  m.limit_at("sys/fs/cgroup/memory/batch/job_7", "memory.limit_in_bytes", "3221225472");
+  ASSERT_TRUE(m.read().limit);
+  EXPECT_DOUBLE_EQ(*m.read().limit, 3.0 * GiB);
+  EXPECT_EQ(m.read().limit_source, "the cgroup memory limit allows");
+}
+
+TEST(MemoryBudget, AV2ParentsLimitHoldsItsChildren) {
+  const FakeMachine m("dunes_memory_v2_nested");
+  m.meminfo(16.0 * 1024 * 1024, 12.0 * 1024 * 1024);
+  m.cgroups("0::/user.slice/session/app\n");
+  m.limit_at("sys/fs/cgroup/user.slice", "memory.max", "5368709120"); // 5 GiB
+  m.limit_at("sys/fs/cgroup/user.slice/session/app", "memory.max", "max");
+  EXPECT_DOUBLE_EQ(*m.read().limit, 5.0 * GiB);
 }

@@ -2,6 +2,7 @@
 // processes, the index, resuming and a failed member, on tests/sweeps/tiny_cycle.toml (0.3 s).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -417,13 +418,18 @@ TEST(SweepRun, CommandLineSetReachesEveryWorker) {
       << bad.output;
 }
 
-// Members of 2^24 cells of a full 3D bed (about 10 GB each), as many at once as this machine
-// cannot hold together: refused before any member runs, with the -j that fits.
+// Full 3D members of a third of this machine's memory each, four at once: refused before any
+// member runs, with the -j that fits.
 TEST(SweepRun, MembersThatCannotFitTheMachineTogetherAreRefusedBeforeAnyRuns) {
   const auto limit = dunes::read_physical_memory().limit;
   if (!limit)
     GTEST_SKIP() << "this machine does not say how much memory it has";
-  const int jobs = static_cast<int>(*limit / (650.0 * (1u << 24))) + 1;
+  // 543 B a cell of a full 3D run (src/memory_budget.cpp); at most 2^24 cells a run.
+  const std::size_t rows =
+      std::min<std::size_t>(4096, static_cast<std::size_t>(*limit / 3.0 / 543.0 / 4096.0));
+  if (rows < 2)
+    GTEST_SKIP() << "this machine has too little memory for a member of 4096 x 2 cells";
+  const int jobs = static_cast<int>(*limit / (543.0 * 4096.0 * static_cast<double>(rows))) + 1;
   if (jobs > 32)
     GTEST_SKIP() << "this machine holds 32 members of 2^24 cells at once";
   const auto dir = scratch("cli_memory");
@@ -434,7 +440,8 @@ TEST(SweepRun, MembersThatCannotFitTheMachineTogetherAreRefusedBeforeAnyRuns) {
       << "scene = \"tiny.toml\"\noutput_dir = \"" + (dir / "out").string() +
              "\"\n[[axis]]\nkey = \"flow.u_star\"\nvalues = [" + values + "]\n";
   const auto r = run_cli("sweep " + (dir / "sweep.toml").string() + " -j " + std::to_string(jobs) +
-                         " --set grid.nx=4096 --set slices.ny=4096 --set slices.shear=full");
+                         " --set grid.nx=4096 --set slices.ny=" + std::to_string(rows) +
+                         " --set slices.shear=full");
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("not enough memory for " + std::to_string(jobs) + " runs at once"),
             std::string::npos)

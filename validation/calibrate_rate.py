@@ -388,11 +388,13 @@ SECTION = os.path.join(flume.ROOT, "validation", "calibration.md")
 
 
 def table_commit(name):
-    """The commit that last wrote validation/calibration/rate_NAME.csv (its provenance)."""
-    done = subprocess.run(["git", "log", "-1", "--format=%h %cs", "--",
-                           os.path.join(TABLES, f"rate_{name}.csv")], cwd=flume.ROOT,
-                          capture_output=True, text=True)
-    return done.stdout.strip() or "not committed"
+    """The commit that last wrote validation/calibration/rate_NAME.csv (its provenance), and
+    whether the file has changed since."""
+    path = os.path.join(TABLES, f"rate_{name}.csv")
+    git = lambda *a: subprocess.run(["git", *a], cwd=flume.ROOT, capture_output=True,
+                                    text=True).stdout.strip()
+    commit = git("log", "-1", "--format=%h %cs", "--", path) or "not committed"
+    return commit + (", changed since" if git("status", "--porcelain", "--", path) else "")
 
 
 def threshold_verdict(hyp):
@@ -413,56 +415,82 @@ def threshold_verdict(hyp):
                if moved else ""))
 
 
+def contradicted(hyp):
+    """The heaps the flume saw develop (a, b, c: their dunes are g, h, i) that hyp leaves below
+    the transport threshold."""
+    return [c for c in MEASURED_OF if hyp.below_threshold(flume.study_cases()[c]["ustar_m_s"])]
+
+
+def shape_residuals(rows):
+    """Developed Z/L of a, b, c over the measured g, h, i, minus 1 (%), as text."""
+    return ", ".join(f"{c} {100 * (rows[c]['Z_over_L'] / rows[c]['measured_Z_over_L'] - 1):+.0f} %"
+                     for c in MEASURED_OF if c in rows and math.isfinite(rows[c]["Z_over_L"]))
+
+
 def write_section():
     """validation/calibration.md (section 13 of the report) from the CSV tables alone."""
     path = lambda name: os.path.join(TABLES, f"rate_{name}.csv")
+    if not os.path.exists(path("uncalibrated")):
+        raise SystemExit(f"calibrate_rate: no {path('uncalibrated')}: `nice -n 10 "
+                         "/usr/bin/python3 validation/calibrate_rate.py -j 2` makes the tables")
     rows0 = flume.read_table(path("uncalibrated"))
+    names = [n for n in ("uncalibrated", "mpm", "ushear_search", "ushear")
+             if os.path.exists(path(n))]
     text = ["## 13. One calibration of the transport rate\n",
             f"Written by `validation/calibrate_rate.py` on {datetime.date.today().isoformat()} "
             "from the tables in validation/calibration/ (the runs at 4096 cells that wrote them: "
             "`nice -n 10 /usr/bin/python3 validation/calibrate_rate.py -j 2`, about 40 minutes "
-            "for (a) and two hours for (b) here); regenerate it, do not edit it. Tables as "
-            "committed: " + "; ".join(f"rate_{n}.csv {table_commit(n)}" for n in
-                                      ("uncalibrated", "mpm", "ushear_search", "ushear")
-                                      if os.path.exists(path(n))) + ".\n",
+            "for (a) and two hours for (b) here); regenerate it, do not edit it. Tables: "
+            + "; ".join(f"rate_{n}.csv ({table_commit(n)})" for n in names) + ".\n",
             "The model's transport is too fast for this flume: uncalibrated, case c's heap "
             f"develops in {rows0[TARGET_CASE]['T_dev_s']:.2f} s, the flume's in "
             f"{TARGET_T_DEV:g} s. One number is calibrated on that one time; everything else "
             "below is a prediction. Two hypotheses, each one number: (a) the rate prefactor, "
-            "the Meyer-Peter & Mueller coefficient C (physics.md §4.2; the flux scales with C, "
-            "the shapes do not change and time stretches by 8/C); (b) an effective bed shear "
-            "velocity u*_bed = r u* (the study's u* is a channel correlation's, not the bed's; "
-            "the threshold stays, so r changes the transport stage and with it the shapes). "
-            "The plateau window, sampling and guards scale with the slow-down S of each case "
-            "(module docstring of calibrate_rate.py). The calibrated scenes of (a) are "
-            "configs/flume/calibrated/.\n",
-            markdown(rows0, "Uncalibrated (C = 8, u*_bed = u*)")]
+            f"the Meyer-Peter & Mueller coefficient C (physics.md §4.2, {DEFAULT_C:g} in the "
+            "scenes; the flux scales with C, the shapes do not change and time stretches by "
+            f"{DEFAULT_C:g}/C); (b) an effective bed shear velocity u*_bed = r u* (the study's "
+            "u* is a channel correlation's, not the bed's; the threshold stays, so r changes the "
+            "transport stage and with it the shapes). The plateau window, sampling and guards "
+            "scale with the slow-down S of each case (module docstring of calibrate_rate.py). "
+            "The calibrated scenes of (a) are configs/flume/calibrated/.\n",
+            markdown(rows0, f"Uncalibrated (C = {DEFAULT_C:g}, u*_bed = u*)")]
+    verdicts = {}
     if os.path.exists(path("mpm")):
         rows = flume.read_table(path("mpm"))
-        c_cal = rows[TARGET_CASE]["value"]
-        text.append(markdown(rows, f"(a) C = {c_cal:.4g} (case c: T_dev = "
+        hyp = Hypothesis("mpm", rows[TARGET_CASE]["value"])
+        text.append(markdown(rows, f"(a) C = {hyp.value:.4g} (case c: T_dev = "
                                    f"{rows[TARGET_CASE]['T_dev_s']:.2f} s)"))
-        text.append(threshold_verdict(Hypothesis("mpm", c_cal)) + "\n")
+        text.append(threshold_verdict(hyp) + f" Developed Z/L against g, h, i: "
+                    f"{shape_residuals(rows)}.\n")
+        verdicts["(a)"] = contradicted(hyp)
     if os.path.exists(path("ushear_search")):
         with open(path("ushear_search")) as f:
             evals = [(float(r["r"]), float(r["T_dev_s"])) for r in csv.DictReader(f)]
-        r_cal = min(evals, key=lambda e: abs(e[1] / TARGET_T_DEV - 1))[0]
-        text += [f"### (b) r = {r_cal:.5g}\n",
+        hyp = Hypothesis("ushear", min(evals, key=lambda e: abs(e[1] / TARGET_T_DEV - 1))[0])
+        text += [f"### (b) r = {hyp.value:.5g}\n",
                  "The search of r on case c (bisection, log-log interpolation): "
                  + ", ".join(f"r = {r:.5f}: {t:.2f} s" for r, t in sorted(evals)) + ".\n",
-                 threshold_verdict(Hypothesis("ushear", r_cal)) + "\n"]
+                 threshold_verdict(hyp) + "\n"]
         if os.path.exists(path("ushear")):
-            text.append(markdown(flume.read_table(path("ushear")), f"(b) predictions, r = "
-                                                                     f"{r_cal:.5g}"))
+            rows = flume.read_table(path("ushear"))
+            text.append(markdown(rows, f"(b) predictions, r = {hyp.value:.5g}"))
+            text.append(f"Developed Z/L against g, h, i: {shape_residuals(rows)}.\n")
         else:
             text.append("The other cases under (b) are not tabulated in this report: "
-                        "`validation/calibrate_rate.py --hypotheses ushear` runs them and "
-                        "writes rate_ushear.csv.\n")
-    text.append("**Which hypothesis the data favour.** (b) leaves the heaps at the lowest u* "
-                "below the transport threshold, where the flume's heap developed; (a) moves "
-                "every heap and keeps the developed shapes of the uncalibrated model, which "
-                "match g, h, i (section 4). The data favour (a); the mechanism study "
-                "(section 9) runs at its C.\n")
+                        "`validation/calibrate_rate.py --hypotheses ushear --reuse` runs them "
+                        "(the search's runs are kept in out/calibrate_rate/) and writes "
+                        "rate_ushear.csv.\n")
+        verdicts["(b)"] = contradicted(hyp)
+    if len(verdicts) == 2:
+        standing = [name for name, against in verdicts.items() if not against]
+        text.append("**Which hypothesis the data favour.** " + " ".join(
+            f"{name} leaves heap{'s' if len(against) > 1 else ''} {', '.join(against)} below "
+            "the transport threshold, though in the flume "
+            f"{'they' if len(against) > 1 else 'it'} developed." if against else
+            f"{name} moves every heap the flume saw develop."
+            for name, against in verdicts.items())
+            + (f" The data favour {standing[0]}." if len(standing) == 1 else
+               " The threshold alone does not decide between them.") + "\n")
     with open(SECTION, "w") as f:
         f.write("\n".join(text))
     print(f"calibrate_rate: wrote {SECTION}")

@@ -557,6 +557,46 @@ def against_plain_table(configs, rows):
             report.table(["configuration"] + [name for _, name in AGAINST_PLAIN], out))
 
 
+# Mechanisms the literature suggests that are not options of the model, and why (issue text of
+# the reversal study; physics.md §3.1, §4.5 for those that are).
+NOT_BUILT = (
+    "Not built, for want of an independent parameter for these beads: a threshold that rises "
+    "with the time a bed has rested under a subcritical flow (consolidation and armouring: "
+    "Allen & Kudrolli 2018, arXiv:1805.00838; Charru, Mouilleron & Eiff 2004, J. Fluid Mech. "
+    "519, 55), which could slow the erosion of the old stoss side, and a nonlinear cap on the "
+    "crest's speed-up, for which no law with a measured coefficient was found. Grain-scale "
+    "simulations of beds conditioned by a subcritical flow (arXiv:2604.14936, 2026) find them "
+    "stronger along that flow and weaker against it, for a time set by the Shields number: that "
+    "would make a reversed flow erode the old dune sooner, not delay its new slip face.")
+
+
+def findings(configs, rows):
+    """What the table says about the flume's four stages, sentence by sentence from the rows."""
+    runs = [(c, k) for c in configs for k in flume.HEAP_CASES if (c, k) in rows]
+    second = [f"{c} {k}" for c, k in runs if rows[(c, k)]["second_rise"]]
+    lines = [f"- **Stage (iii), a second rise of Z/L:** in "
+             + (", ".join(second) if second else f"none of the {len(runs)} runs") + "."]
+    for config in configs:
+        cases = [k for k in flume.HEAP_CASES if (config, k) in rows]
+        # the largest Z/L of the first rise: the first turning point where the reversal rises
+        peaks = [p for k in cases for p in rows[(config, k)]["stages_Z_over_L"]["points"][:1]
+                 if p[2] == "max"]
+        ratio = [x for x in (rows[(config, k)]["T_rev_over_T_dev"] for k in cases)
+                 if math.isfinite(x)]
+        senses = sorted({stage_text(rows[(config, k)]["stages_Z_over_L"]) for k in cases})
+        text = f"- **{config}:** Z/L in reversal {' or '.join(senses)}"
+        if ratio:
+            text += f"; T_rev/T_dev {min(ratio):.2f} to {max(ratio):.2f}"
+        if len(ratio) < len(cases):
+            text += f" ({len(cases) - len(ratio)} of {len(cases)} without a reversal time)"
+        if peaks:
+            text += (f"; where it rises first, its peak {min(p[1] for p in peaks):.3f} to "
+                     f"{max(p[1] for p in peaks):.3f} at t/t_c {min(p[0] for p in peaks):.2g} "
+                     f"to {max(p[0] for p in peaks):.2g} ({len(peaks)} of {len(cases)} cases)")
+        lines.append(text + ".")
+    return "### What the study shows\n\n" + "\n".join(lines) + "\n\n" + NOT_BUILT + "\n"
+
+
 def fine_line(configs, rows, tolerance):
     fine = tolerance / FINE_TOLERANCE_FACTOR
     counts = sorted({r["Z_stages_fine"] for r in rows.values()})
@@ -593,6 +633,7 @@ def write_section(configs, rows, nx, mpm_coefficient, tolerance, figures, histor
     with netCDF4.Dataset(run_path(nx, any_row["config"], any_row["case"])) as ds:
         model = ds.getncattr("source")
         mpm_used = flume.parameter(ds, "transport.mpm_coefficient")
+        window_used = flume.parameter(ds, "diagnostics.steady_window_tc")
     git = lambda *a: subprocess.run(["git", *a], cwd=flume.ROOT, capture_output=True, text=True)
     # dirty: files changed other than what this writes (it names the commit, so always differs)
     changed = git("diff", "--quiet", "HEAD", "--", ".", ":(exclude)validation/mechanisms.md",
@@ -610,8 +651,8 @@ def write_section(configs, rows, nx, mpm_coefficient, tolerance, figures, histor
         "steady) under each configuration below. All share the calibrated transport rate "
         f"`transport.mpm_coefficient` = {mpm_used:g} (against the scenes' 8, so every phase "
         f"is S = {SCENE_MPM_COEFFICIENT / mpm_used:.1f} times slower in seconds); the "
-        "steady criterion's plateau window is S of the model's t_c "
-        f"(`diagnostics.steady_window_tc` = {SCENE_MPM_COEFFICIENT / mpm_used:.4g}, one turnover "
+        "steady criterion's plateau window is "
+        f"`diagnostics.steady_window_tc` = {window_used:.4g} of the model's t_c (S: one turnover "
         "of the calibrated transport, as in configs/flume/calibrated/); the steady phases' guard "
         f"(`max_duration`) is {GUARD_FACTOR} times the scene's (216 s for c, so 8640 s); "
         f"`diagnostics.every` = t_c/{DIAGNOSTICS_PER_TC} and `output.every` = "
@@ -638,6 +679,7 @@ def write_section(configs, rows, nx, mpm_coefficient, tolerance, figures, histor
         "them.\n",
         summary_table(configs, rows),
         fine_line(configs, rows, tolerance),
+        findings(configs, rows),
         against_plain_table(configs, rows),
         "### Per run\n",
         "Z/L and L_stoss/L of the developed dune (end of phase 1); static fractions (never "

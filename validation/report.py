@@ -6,7 +6,9 @@ outputs' attributes and series (validation/flume.py); the report is regenerated,
 Usage: /usr/bin/python3 validation/report.py [--nx 1024,2048,4096,8192]
 """
 import argparse
+import csv
 import datetime
+import glob
 import itertools
 import math
 import os
@@ -20,6 +22,7 @@ import netCDF4  # noqa: E402
 import numpy as np  # noqa: E402
 
 import ci_subset  # noqa: E402
+import calibrate_rate  # noqa: E402
 import flume  # noqa: E402
 
 REFERENCE_NX = 4096
@@ -254,30 +257,42 @@ def summary(all_rows, study):
 
 
 def calibration_line():
-    """The calibrated rate (a) and its prediction of the 1 kg heaps, from its stored table."""
-    path = os.path.join(VALIDATION, "calibration", "rate_mpm.csv")
-    if not os.path.exists(path):
+    """The calibrated rate (a) and its prediction of the other heaps, and what the threshold says
+    of (b), from the stored tables (§13)."""
+    tables = os.path.join(VALIDATION, "calibration")
+    if not os.path.exists(os.path.join(tables, "rate_mpm.csv")):
         return ""
-    rows = flume.read_table(path)
-    return (f"- Calibrated on case c's 76 s alone, the rate prefactor C = {rows['c']['value']:g} "
-            "(against 8) predicts T_dev = " + ", ".join(
-                f"{c} {rows[c]['T_dev_s']:.0f} s" for c in "abdef" if c in rows)
-            + "; an effective bed u* instead leaves the heaps at u* = 0.050 m/s below "
-            "threshold (§13).\n")
+    rows = flume.read_table(os.path.join(tables, "rate_mpm.csv"))
+    target = calibrate_rate.TARGET_CASE
+    text = (f"- Calibrated on case {target}'s {calibrate_rate.TARGET_T_DEV:g} s alone, the rate "
+            f"prefactor C = {rows[target]['value']:g} (against {calibrate_rate.DEFAULT_C:g}) "
+            "predicts T_dev = " + ", ".join(f"{c} {rows[c]['T_dev_s']:.0f} s" for c in "abcdef"
+                                             if c in rows and c != target))
+    search = os.path.join(tables, "rate_ushear_search.csv")
+    if os.path.exists(search):
+        with open(search) as f:
+            evals = [(float(r["r"]), float(r["T_dev_s"])) for r in csv.DictReader(f)]
+        r = min(evals, key=lambda e: abs(e[1] / calibrate_rate.TARGET_T_DEV - 1))[0]
+        against = calibrate_rate.contradicted(calibrate_rate.Hypothesis("ushear", r))
+        if against:
+            text += (f"; an effective bed u* instead (r = {r:.3g}) leaves heap "
+                     f"{', '.join(against)} below the transport threshold, though in the flume "
+                     "it developed")
+    return text + " (§13).\n"
 
 
 def mechanisms_line():
     """Which mechanism configurations give a second rise of Z/L in reversal (§9)."""
-    path = os.path.join(flume.ROOT, "out", "mechanisms_nx2048", "summary.csv")
-    if not os.path.exists(path):
+    found = sorted(glob.glob(os.path.join(flume.ROOT, "out", "mechanisms_nx*", "summary.csv")))
+    if not found:
         return ""
-    rows = flume.read_table(path, key=("config", "case"))
+    rows = flume.read_table(found[-1], key=("config", "case"))
     configs = sorted({k[0] for k in rows})
-    second = sorted({k[0] for k, r in rows.items()
-                     if str(r.get("rev_stages_Z_over_L", "")).count("rise") >= 2})
-    return (f"- Reversal mechanisms (§9, {len(configs)} configurations x a-f): a second rise "
-            "of Z/L in reversal (the flume's stage iii) in "
-            + (", ".join(second) if second else "no configuration and no case") + ".\n")
+    second = sorted({f"{k[0]} {k[1]}" for k, r in rows.items()
+                     if str(r.get("second_rise")) == "True"})
+    return (f"- Reversal mechanisms (§9, {len(configs)} configurations x {len(rows) // max(1, len(configs))} "
+            "heaps): a second rise of Z/L in reversal (the flume's stage iii) in "
+            + (", ".join(second) if second else "no run") + ".\n")
 
 
 def section_tc(ref, study):

@@ -148,12 +148,24 @@ int finish_sweep(const SweepPlan& plan, const std::vector<sweep::Result>& result
 }
 
 // The members still to run, `jobs` at a time in processes of their own, before any starts: a
-// sweep whose largest members would not fit the machine together is refused with the -j that fits.
+// member too large alone is named, and a sweep whose largest members would not fit the machine
+// together is refused with the -j that fits.
 void require_sweep_memory(const SweepPlan& plan, unsigned jobs) {
   std::vector<MemoryBudget> budgets;
-  for (std::size_t m : still_to_run(plan))
+  for (std::size_t m : still_to_run(plan)) {
+    const auto& member = plan.members[m];
     budgets.push_back(
-        memory_budget(load_scene(plan.spec.scene_path, plan.members[m].overrides).params.model, 1));
+        memory_budget(load_scene(plan.spec.scene_path, member.overrides).params.model, 1));
+    try {
+      require_memory(budgets.back());
+    } catch (const MemoryError& e) {
+      std::string what;
+      for (const auto& [key, value] : member.values)
+        what += (what.empty() ? "" : ", ") + key + " = " + value;
+      throw MemoryError(plan.spec.path + ": member " + std::to_string(member.index) + " (" + what +
+                        "): " + e.what());
+    }
+  }
   require_memory_together(std::move(budgets), jobs);
 }
 

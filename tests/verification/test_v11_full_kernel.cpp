@@ -1,6 +1,7 @@
 // V11 (physics.md §6.5): the full 3D closure on oblique sinusoids. The model's response to a
-// small mode h = 1 m + a cos(kx x + ky y) is the discrete relation of §6.5 for every angle of the
-// wave vector, both kernels, every transverse law and both relaxation schemes; on finer grids it
+// small mode h = 1 m + a cos(kx x + ky y), projected on the mode, is the discrete relation of
+// §6.5 for every angle of the wave vector, both kernels, every transverse law and both relaxation
+// schemes (the mode's period in cells across is even, or along: see §6.5); on finer grids it
 // converges to the continuous relation, which is that of Gadal et al. (2019) for the geometrical
 // kernel.
 #include <gtest/gtest.h>
@@ -160,7 +161,7 @@ TEST(V11, TheLateralStressMovesTheModeAcrossTheSlicesByItsOwnPart) {
 
 TEST(V11, TheModelConvergesToTheContinuousRelationAtEveryAngle) {
   // A fixed physical wave, |k| L_s near the fastest-growing 0.26, on grids refined by 2: the
-  // error falls as dx^2 (by 4 at each halving).
+  // error falls as dx^2 (by about 4 at each halving; at least 1/0.3 is asked).
   for (auto [mx, my] : {std::pair{2, 0}, {2, 1}, {1, 2}}) {
     double previous = 0.0;
     for (std::size_t n : {32, 64, 128, 256}) {
@@ -172,7 +173,7 @@ TEST(V11, TheModelConvergesToTheContinuousRelationAtEveryAngle) {
                   "%.3e (growth %.5e 1/s)\n",
                   mx, my, m.angle_deg, L_s / (box / static_cast<double>(n)), err, m.model.imag());
       if (previous > 0.0) {
-        EXPECT_LT(err, 0.35 * previous);
+        EXPECT_LT(err, 0.3 * previous);
       }
       previous = err;
     }
@@ -204,13 +205,15 @@ TEST(V11, TheContinuousRelationIsGadalEtAlsWithoutTheLateralSlopeTerm) {
     }
 }
 
-TEST(V11, ForAModeAlongTheFlowTheRelationsAreThoseOfTheProfile) {
-  const Measured m = measure(oblique(4, 0));
+TEST(V11, AModeAlongTheFlowIsAnsweredAsByTheProfilesRelations) {
   const Case c = oblique(4, 0);
+  const Measured m = measure(c);
   SlicedModel model(full_bed(c), std::vector<double>(c.nx * c.ny, 0.0));
   LinearBed bed = model.linear_bed();
   bed.Q_tau = model.scales().tau0 * model.saturated_flux().derivative(model.scales().tau0);
-  const double kx = 2 * pi * c.mx / c.length;
-  EXPECT_NEAR(std::abs(m.continuous - omega_continuous(bed, kx)), 0.0,
-              1e-12 * std::abs(m.continuous));
+  const double kx = 2 * pi * c.mx / c.length, dx = c.length / static_cast<double>(c.nx);
+  const SaturationSettings sat{dx / model.scales().saturation_length, c.scheme, 1.0};
+  // The geometrical kernel along the flow is the 1D kernel of §2.1, so §6.3 and §6.1 hold.
+  EXPECT_LT(relative(m.model, omega_discrete(bed, kx, dx, relaxation_weight(sat))), 1e-5);
+  EXPECT_LT(relative(m.continuous, omega_continuous(bed, kx)), 1e-12);
 }

@@ -29,9 +29,10 @@ struct PhysicalMemory {
 };
 
 // Read under `root` ("" for this machine; tests give a directory that mimics one):
-// proc/meminfo (MemTotal, MemAvailable) and the cgroup limit, sys/fs/cgroup/memory.max (v2) or
-// sys/fs/cgroup/memory/memory.limit_in_bytes (v1); "max" or a value of 2^60 bytes or more is no
-// limit.
+// proc/meminfo (MemTotal, MemAvailable) and the tightest memory limit of the process's cgroups
+// and their ancestors (proc/self/cgroup; memory.max under sys/fs/cgroup for v2,
+// memory.limit_in_bytes under sys/fs/cgroup/memory for v1); "max" or a value of 2^60 bytes or
+// more is no limit.
 PhysicalMemory read_physical_memory(const std::string& root = "");
 
 struct MemoryBudget {
@@ -47,8 +48,10 @@ struct MemoryBudget {
 // address space now (the program and its libraries) and its limit.
 MemoryBudget memory_budget(const ModelParams& p, int threads);
 
-// "not enough memory for <what> (N MB needed, M MB allowed)": the message of both a refusal
-// before the run and an allocation that failed during it.
+// "not enough memory for a <model> run of N cells (M MB needed, the address-space limit (ulimit
+// -v) allows L MB)", or "(M MB of memory needed, this machine has L MB)" when the physical memory
+// is what it exceeds: the message of both a refusal before the run and an allocation that failed
+// during it.
 std::string not_enough_memory(const MemoryBudget& budget);
 
 // Throws MemoryError when the budget does not fit under the process's address-space limit or its
