@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "dunes/app/memory_budget.hpp"
 #include "dunes/app/run.hpp"
 #include "dunes/io/param_table.hpp"
 
@@ -50,6 +51,19 @@ std::string describe_scene(const Scene& scene) {
   out << "Re_star = " << m.flow.u_star * m.grains.diameter / m.flow.viscosity << "\n";
   out << "tau0 = " << s.tau0 << " Pa, tau_threshold = " << s.tau_threshold << " Pa\n";
   out << "q_sat_flat = " << q0 << " m2/s (bulk volume per unit width)\n";
+  // What a run of one thread needs, before anything of its size is built here.
+  const MemoryBudget budget = memory_budget(m, 1);
+  out << "memory = " << megabytes_text(budget.resident) << " MB  (at most, one thread; "
+      << (budget.physical.limit
+              ? budget.physical.limit_source + " " + megabytes_text(*budget.physical.limit) + " MB"
+              : std::string("the machine's memory is not known"))
+      << ")\n";
+  try {
+    require_memory(budget);
+  } catch (const MemoryError& e) {
+    out << "# a run would be refused: " << e.what() << "\n";
+    return out.str(); // the stability step needs the model, which would not fit either
+  }
   // The stability step on a flat bed, from the linearised scheme.
   SlicedModel model(m, std::vector<double>(grid.nx * m.slices.ny, 0.0));
   std::vector<double> flat(model.cells(), 1.0), q(model.flux_size());

@@ -73,12 +73,6 @@ double thread_stack_bytes() {
   return static_cast<double>(limit.rlim_cur);
 }
 
-std::string megabytes(double bytes) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.0f", std::ceil(bytes / megabyte));
-  return text;
-}
-
 // The smallest limit of `file` in the cgroup directory `base` + `path` and every one above it up
 // to `base`: a process is held by the tightest of its cgroup and its ancestors (a batch job's
 // cgroup inside a slice, a container's inside the machine's).
@@ -128,6 +122,12 @@ std::optional<double> cgroup_memory_limit(const std::string& root) {
 
 } // namespace
 
+std::string megabytes_text(double bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.0f", std::ceil(bytes / megabyte));
+  return text;
+}
+
 PhysicalMemory read_physical_memory(const std::string& root) {
   PhysicalMemory m;
   m.limit = kilobytes_of(root + "/proc/meminfo", "MemTotal:");
@@ -175,11 +175,11 @@ std::string not_enough_memory(const MemoryBudget& b) {
   const std::string run =
       "not enough memory for a " + b.model + " run of " + std::to_string(b.cells) + " cells (";
   if (over_physical(b) && !over_address_space(b))
-    return run + megabytes(b.resident) + " MB of memory needed, " + b.physical.limit_source + " " +
-           megabytes(*b.physical.limit) + " MB)";
-  std::string text = run + megabytes(b.needed) + " MB needed";
+    return run + megabytes_text(b.resident) + " MB of memory needed, " + b.physical.limit_source +
+           " " + megabytes_text(*b.physical.limit) + " MB)";
+  std::string text = run + megabytes_text(b.needed) + " MB needed";
   if (b.allowed)
-    text += ", the address-space limit (ulimit -v) allows " + megabytes(*b.allowed) + " MB";
+    text += ", the address-space limit (ulimit -v) allows " + megabytes_text(*b.allowed) + " MB";
   return text + ")";
 }
 
@@ -209,16 +209,16 @@ void require_memory_together(std::vector<MemoryBudget> budgets, unsigned jobs) {
     return;
   throw MemoryError("not enough memory for " + std::to_string(at_once) +
                     " runs at once (the largest " + std::to_string(at_once) + " need " +
-                    megabytes(together) + " MB of memory, " + physical.limit_source + " " +
-                    megabytes(*physical.limit) + " MB); " + std::to_string(fit) + " at once fit (" +
-                    megabytes(fitting) + " MB): -j " + std::to_string(fit));
+                    megabytes_text(together) + " MB of memory, " + physical.limit_source + " " +
+                    megabytes_text(*physical.limit) + " MB); " + std::to_string(fit) +
+                    " at once fit (" + megabytes_text(fitting) + " MB): -j " + std::to_string(fit));
 }
 
 std::optional<std::string> memory_warning(const MemoryBudget& b) {
   if (!b.physical.available || *b.physical.available >= b.resident)
     return std::nullopt;
-  return "the run needs up to " + megabytes(b.resident) + " MB of memory and " +
-         megabytes(*b.physical.available) +
+  return "the run needs up to " + megabytes_text(b.resident) + " MB of memory and " +
+         megabytes_text(*b.physical.available) +
          " MB are free now (MemAvailable): it may swap, and swapping slows every step";
 }
 

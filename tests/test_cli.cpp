@@ -55,7 +55,7 @@ TEST(Cli, CheckPrintsParametersAndScales) {
   const auto r = run("check " + write_scene("ok.toml", tiny).string());
   EXPECT_EQ(r.status, 0) << r.output;
   for (const char* part : {"[grid]", "nx = 128", "L_drag = ", "L_sat = ", "shields_number",
-                           "q_sat_flat", "stability_step_flat_bed"})
+                           "q_sat_flat", "memory = ", "stability_step_flat_bed"})
     EXPECT_NE(r.output.find(part), std::string::npos) << part;
 }
 
@@ -750,6 +750,18 @@ TEST(Cli, AnAddressSpaceLimitGivesAFinishedRunOrAClearRefusalNeverACrash) {
   }
   EXPECT_GT(finished, 0);
   EXPECT_GT(refused, 0);
+}
+
+TEST(Cli, ACheckOfASceneThatWouldNotFitSaysSoAndBuildsNothingOfItsSize) {
+  if (sanitized())
+    GTEST_SKIP() << "a sanitized build cannot run under ulimit -v";
+  const auto r = run_under_limit(90, "check " + write_scene("wide_check.toml", wide_bed).string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("# a run would be refused: not enough memory for a full 3D run of "
+                          "55296 cells ("),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("stability_step_flat_bed"), std::string::npos) << r.output;
 }
 
 TEST(Cli, ACompareThatCouldNotFitItsFullRunIsRefusedBeforeItsFirstRun) {

@@ -54,6 +54,9 @@ MemoryBudget memory_budget(const ModelParams& p, int threads);
 // during it.
 std::string not_enough_memory(const MemoryBudget& budget);
 
+// Bytes as whole megabytes (MiB, rounded up), as the messages give them.
+std::string megabytes_text(double bytes);
+
 // Throws MemoryError when the budget does not fit under the process's address-space limit or its
 // physical memory.
 void require_memory(const MemoryBudget& budget);
