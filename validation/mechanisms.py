@@ -401,11 +401,11 @@ def flow_history(path):
     with netCDF4.Dataset(path) as ds:
         t = np.asarray(ds["time"][:])
         u = np.asarray(ds["u_star"][:]) * np.asarray(ds["flow_direction"][:])
-        stop = flume.attribute(ds, "phase2_start")
-        rev = flume.attribute(ds, "phase3_start")
-        drive = flume.attribute(ds, "phase3_u_star")
+        stop = flume.phase_value(ds, 2, "start")
+        rev = flume.phase_value(ds, 3, "start")
+        drive = flume.phase_value(ds, 3, "u_star")
         T = flume.parameter(ds, "flow.spin_up_time")
-        t_c = flume.attribute(ds, "phase3_t_c")
+        t_c = flume.phase_end_value(ds, 3, "t_c")
         # the undisturbed flow's threshold u* of the bedload law (its Shields threshold)
         u_threshold = math.sqrt(flume.parameter(ds, "transport.threshold_shields") *
                                 (flume.parameter(ds, "grains.density") /
@@ -563,7 +563,8 @@ NOT_BUILT = (
     "Not built, for want of an independent parameter for these beads: a threshold that rises "
     "with the time a bed has rested under a subcritical flow (consolidation and armouring: "
     "Allen & Kudrolli 2018, arXiv:1805.00838; Charru, Mouilleron & Eiff 2004, J. Fluid Mech. "
-    "519, 55), which could slow the erosion of the old stoss side, and a nonlinear cap on the "
+    "519, 55), which could keep the long-resting parts of the old dune (its interior and toe, "
+    "static in the flume's reversals) from eroding, and a nonlinear cap on the "
     "crest's speed-up, for which no law with a measured coefficient was found. Grain-scale "
     "simulations of beds conditioned by a subcritical flow (arXiv:2604.14936, 2026) find them "
     "stronger along that flow and weaker against it, for a time set by the Shields number: that "
