@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <vector>
 
 #include "dunes/diagnostics/steady.hpp"
@@ -128,4 +129,86 @@ TEST(Steady, AllSeriesMustBeSteadyAndOnlyThePhaseCounts) {
   ASSERT_TRUE(later);
   EXPECT_DOUBLE_EQ(later->start, 60.0);
   EXPECT_DOUBLE_EQ(later->detected, 70.0);
+}
+
+namespace {
+// The plateau by the criterion's words alone, window by window in full (the search without its
+// quick rejection of windows), for comparison.
+std::optional<Plateau> plateau_by_definition(const Series& s, const SteadyCriterion& c,
+                                             double from) {
+  std::size_t begin = 0;
+  while (begin < s.t.size() && s.t[begin] < from)
+    ++begin;
+  auto within = [&](double f, double m) { return std::abs(f - m) <= c.tolerance * std::abs(m); };
+  for (std::size_t last = begin; last < s.t.size(); ++last) {
+    std::size_t first = begin;
+    while (s.t[last] - s.t[first] > c.window)
+      ++first;
+    if (s.t[last] - from < c.window || last - first < 2)
+      continue;
+    std::size_t recent = last;
+    while (recent > first && s.t[last] - s.t[recent - 1] <= 0.25 * c.window)
+      --recent;
+    bool steady = true;
+    std::vector<double> means;
+    for (const auto& f : s.f) {
+      double mean = 0.0;
+      for (std::size_t i = recent; i <= last; ++i)
+        mean += f[i];
+      means.push_back(mean / static_cast<double>(last - recent + 1));
+      for (std::size_t i = first; i <= last; ++i)
+        steady = steady && within(f[i], means.back());
+    }
+    if (steady) {
+      std::size_t start = first;
+      while (start > begin) {
+        bool inside = true;
+        for (std::size_t k = 0; k < s.f.size(); ++k)
+          inside = inside && within(s.f[k][start - 1], means[k]);
+        if (!inside)
+          break;
+        --start;
+      }
+      return Plateau{s.t[last], s.t[start], s.t[start], 0.0};
+    }
+  }
+  return std::nullopt;
+}
+} // namespace
+
+TEST(Steady, TheSearchFindsThePlateauOfTheDefinitionOnNoisySeriesWithGaps) {
+  // Relaxations with noise near the band's width, steps back out of the band and missing samples
+  // (NaN): the quick rejection of windows must never change which window is steady first.
+  unsigned state = 12345;
+  auto uniform = [&] { // in [-1, 1)
+    state = state * 1664525u + 1013904223u;
+    return static_cast<double>(state >> 8) / static_cast<double>(1u << 23) - 1.0;
+  };
+  int found = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const double noise = 0.004 + 0.02 * (0.5 + 0.5 * uniform());
+    const double kick_at = 40.0 + 40.0 * (0.5 + 0.5 * uniform());
+    Series s;
+    s.f.resize(2);
+    for (double t = 0.0; t <= 160.0; t += 0.5) {
+      s.t.push_back(t);
+      const double kick = t > kick_at && t < kick_at + 3.0 ? 0.1 : 0.0;
+      s.f[0].push_back(0.12 + 0.05 * std::exp(-t / 15.0) + kick + noise * 0.12 * uniform());
+      s.f[1].push_back(
+          uniform() > 0.995 ? NAN : 0.6 - 0.1 * std::exp(-t / 25.0) + 0.3 * noise * uniform());
+    }
+    const SteadyCriterion c{20.0 + 20.0 * (0.5 + 0.5 * uniform()), 0.02};
+    const double from = trial % 3 == 0 ? 10.0 : 0.0;
+    const auto fast = find_plateau(s.t, s.f, c, from);
+    const auto reference = plateau_by_definition(s, c, from);
+    ASSERT_EQ(fast.has_value(), reference.has_value()) << "trial " << trial;
+    if (fast) {
+      ++found;
+      EXPECT_EQ(fast->detected, reference->detected) << "trial " << trial;
+      EXPECT_EQ(fast->first_sample, reference->first_sample) << "trial " << trial;
+    }
+  }
+  std::printf("plateau search against the definition: %d of 200 series steady\n", found);
+  EXPECT_GT(found, 20);
+  EXPECT_LT(found, 190);
 }

@@ -29,9 +29,9 @@ S = 8/C for every case under mpm, S = q(u*)/q(r u*) under ushear (infinite below
   - diagnostics.every = S T_ref/200, T_ref the case's uncalibrated development (or reversal)
     time at 4096 cells (validation/reference/flume_nx4096.csv, the shorter of the two), so that
     T is sampled about 200 times whatever the rate (exactly T/200 under mpm), and output.every =
-    S t_c(0.5 m)/50 (flume.output_every scaled). Finer sampling is not affordable: the plateau
-    search rescans the phase's samples at every sample, so a phase that never settles costs
-    about (guard/every)^2 window/every;
+    S t_c(0.5 m)/50 (flume.output_every scaled). The plateau search still looks at every window
+    of the phase at every sample (the window follows the dune's t_c), though each look now costs
+    the same whatever the window's length (src/diagnostics/steady.cpp);
   - every steady phase's max_duration guard (12 t_c of the study in the scenes) is the scene's
     times S.
 Below threshold (S infinite) S is capped at SLOW_CAP, enough to see whether the heap moves.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 
 namespace dunes {
 
@@ -69,6 +70,78 @@ std::size_t band_start(std::span<const std::vector<double>> series,
   return start;
 }
 
+// A quick and safe rejection of windows: for each series, prefix sums (for the settled means),
+// prefix counts of non-numbers, and the window's largest and smallest values kept by monotone
+// queues as the window slides forward. A window it rejects fails the exact check by more than
+// the rounding of the sums; every other window goes to the exact check, so the plateau found is
+// the one the exact scan alone would find, at a cost per window independent of its length.
+class WindowFilter {
+public:
+  explicit WindowFilter(std::span<const std::vector<double>> series)
+      : series_(series), prefix_(series.size()), highs_(series.size()), lows_(series.size()) {
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      const auto& f = series[k];
+      Prefix& p = prefix_[k];
+      p.sum.assign(f.size() + 1, 0.0);
+      p.nans.assign(f.size() + 1, 0);
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        const bool number = std::isfinite(f[i]);
+        p.sum[i + 1] = p.sum[i] + (number ? f[i] : 0.0);
+        p.nans[i + 1] = p.nans[i] + (number ? 0 : 1);
+      }
+    }
+  }
+
+  // Whether the window [first, last], its newest quarter from `recent`, may be steady. `last`
+  // grows by one from call to call and `first` never decreases.
+  bool may_be_steady(std::size_t first, std::size_t last, std::size_t recent, double tol) {
+    bool may = true;
+    for (std::size_t k = 0; k < series_.size(); ++k) {
+      const auto& f = series_[k];
+      slide(highs_[k], f, first, last, [](double kept, double x) { return kept > x; });
+      slide(lows_[k], f, first, last, [](double kept, double x) { return kept < x; });
+      const Prefix& p = prefix_[k];
+      if (!may || p.nans[last + 1] != p.nans[first]) { // a non-number is never in a band
+        may = false;
+        continue; // the queues still follow the window
+      }
+      const double mean =
+          (p.sum[last + 1] - p.sum[recent]) / static_cast<double>(last - recent + 1);
+      const double high = f[highs_[k].front()], low = f[lows_[k].front()];
+      // The exact mean differs from this one by the rounding of the sums, far below this.
+      const double slack = 1e-9 * (std::abs(p.sum[last + 1]) + std::abs(p.sum[recent])) /
+                               static_cast<double>(last - recent + 1) +
+                           1e-12 * (std::abs(high) + std::abs(low));
+      const double band = tol * (std::abs(mean) + slack) + slack;
+      may = high - mean <= band && mean - low <= band;
+    }
+    return may;
+  }
+
+private:
+  struct Prefix {
+    std::vector<double> sum;       // of the numbers before each sample
+    std::vector<std::size_t> nans; // non-numbers before each sample
+  };
+  // The monotone queue of the window's extreme: sample `last` joins (a non-number never decides
+  // it: windows with one are rejected by the counts), samples before `first` leave.
+  template <class Above>
+  static void slide(std::deque<std::size_t>& queue, const std::vector<double>& f, std::size_t first,
+                    std::size_t last, Above above) {
+    if (std::isfinite(f[last])) {
+      while (!queue.empty() && !above(f[queue.back()], f[last]))
+        queue.pop_back();
+      queue.push_back(last);
+    }
+    while (!queue.empty() && queue.front() < first)
+      queue.pop_front();
+  }
+
+  std::span<const std::vector<double>> series_;
+  std::vector<Prefix> prefix_;
+  std::vector<std::deque<std::size_t>> highs_, lows_;
+};
+
 std::size_t first_at_or_after(std::span<const double> times, double from) {
   std::size_t begin = 0;
   while (begin < times.size() && times[begin] < from)
@@ -96,12 +169,17 @@ std::optional<Plateau> find_plateau(std::span<const double> times,
                                     const SteadyCriterion& c, double from) {
   const std::size_t n = times.size();
   const std::size_t begin = first_at_or_after(times, from);
-  std::size_t first = begin; // the oldest sample inside the trailing window
+  std::size_t first = begin;  // the oldest sample inside the trailing window
+  std::size_t recent = begin; // the oldest of its newest quarter (settled_values)
+  WindowFilter filter(series);
   for (std::size_t last = begin; last < n; ++last) {
     while (times[last] - times[first] > c.window)
       ++first;
-    if (times[last] - from < c.window || last - first < 2)
-      continue; // the window must be covered by samples of this phase
+    while (recent < last && times[last] - times[recent] > 0.25 * c.window)
+      ++recent;
+    const bool may = filter.may_be_steady(first, last, std::max(recent, first), c.tolerance);
+    if (times[last] - from < c.window || last - first < 2 || !may)
+      continue; // the window must be covered by samples of this phase, and may be steady
     const std::vector<double> means = settled_values(times, series, c, first, last);
     bool steady = true;
     for (std::size_t k = 0; k < series.size(); ++k)
