@@ -409,7 +409,9 @@ def threshold_verdict(hyp):
     return (f"Under {hyp.name}, heaps {', '.join(still)} have u*_bed = "
             + ", ".join(f"{hyp.model_u_star(cases[c]['ustar_m_s']):.4f}" for c in still)
             + f" m/s, below the beads' threshold u_t = {u_t:.4f} m/s (theta_t = "
-            f"{flume.THRESHOLD_SHIELDS}): they could not move at all."
+            f"{flume.THRESHOLD_SHIELDS}): nothing moves on a flat bed, so such a heap can at most "
+            "flatten where its crest's speed-up lifts the stress above the threshold, and cannot "
+            "migrate."
             + (f" The flume's heap{'s' if len(moved) > 1 else ''} {', '.join(moved)} did "
                f"develop (measured as {', '.join(MEASURED_OF[c] for c in moved)})."
                if moved else ""))
@@ -454,14 +456,15 @@ def write_section():
             "scale with the slow-down S of each case (module docstring of calibrate_rate.py). "
             "The calibrated scenes of (a) are configs/flume/calibrated/.\n",
             markdown(rows0, f"Uncalibrated (C = {DEFAULT_C:g}, u*_bed = u*)")]
-    verdicts = {}
+    verdicts, shapes = {}, {}
     if os.path.exists(path("mpm")):
         rows = flume.read_table(path("mpm"))
         hyp = Hypothesis("mpm", rows[TARGET_CASE]["value"])
         text.append(markdown(rows, f"(a) C = {hyp.value:.4g} (case c: T_dev = "
                                    f"{rows[TARGET_CASE]['T_dev_s']:.2f} s)"))
+        shapes["(a)"] = shape_residuals(rows)
         text.append(threshold_verdict(hyp) + f" Developed Z/L against g, h, i: "
-                    f"{shape_residuals(rows)}.\n")
+                    f"{shapes['(a)']}.\n")
         verdicts["(a)"] = contradicted(hyp)
     if os.path.exists(path("ushear_search")):
         with open(path("ushear_search")) as f:
@@ -474,7 +477,8 @@ def write_section():
         if os.path.exists(path("ushear")):
             rows = flume.read_table(path("ushear"))
             text.append(markdown(rows, f"(b) predictions, r = {hyp.value:.5g}"))
-            text.append(f"Developed Z/L against g, h, i: {shape_residuals(rows)}.\n")
+            shapes["(b)"] = shape_residuals(rows)
+            text.append(f"Developed Z/L against g, h, i: {shapes['(b)']}.\n")
         else:
             text.append("The other cases under (b) are not tabulated in this report: "
                         "`validation/calibrate_rate.py --hypotheses ushear --reuse` runs them "
@@ -489,6 +493,8 @@ def write_section():
             f"{'they' if len(against) > 1 else 'it'} developed." if against else
             f"{name} moves every heap the flume saw develop."
             for name, against in verdicts.items())
+            + "".join(f" Developed Z/L against g, h, i under {name}: {shape}."
+                      for name, shape in shapes.items())
             + (f" The data favour {standing[0]}." if len(standing) == 1 else
                " The threshold alone does not decide between them.") + "\n")
     with open(SECTION, "w") as f:
