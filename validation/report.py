@@ -219,8 +219,12 @@ def code_versions(ref_nx):
         params = {k[6:]: ds.getncattr(k) for k in ds.ncattrs()
                   if k.startswith("param_") and not k.startswith(("param_initial", "param_output",
                                                                   "param_slices"))}
-    scripts = subprocess.run(["git", "describe", "--always", "--dirty", "--abbrev=12"],
-                             cwd=flume.ROOT, capture_output=True, text=True).stdout.strip()
+    git = lambda *a: subprocess.run(["git", *a], cwd=flume.ROOT, capture_output=True, text=True)
+    # dirty: files changed other than what this writes (REPORT.md and the figures)
+    changed = git("diff", "--quiet", "HEAD", "--", ".", ":(exclude)validation/REPORT.md",
+                  ":(exclude)validation/figures").returncode != 0
+    scripts = git("describe", "--always", "--abbrev=12").stdout.strip() + \
+        ("-dirty" if changed else "")
     return model, scripts, params
 
 
