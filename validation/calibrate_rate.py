@@ -442,7 +442,7 @@ def write_section():
             f"Written by `validation/calibrate_rate.py` on {datetime.date.today().isoformat()} "
             "from the tables in validation/calibration/ (the runs at 4096 cells that wrote them: "
             "`nice -n 10 /usr/bin/python3 validation/calibrate_rate.py -j 2`, about 40 minutes "
-            "for (a) and two hours for (b) here); regenerate it, do not edit it. Tables: "
+            "for (a) and 25 for (b) on two cores here); regenerate it, do not edit it. Tables: "
             + "; ".join(f"rate_{n}.csv ({table_commit(n)})" for n in names) + ".\n",
             "The model's transport is too fast for this flume: uncalibrated, case c's heap "
             f"develops in {rows0[TARGET_CASE]['T_dev_s']:.2f} s, the flume's in "

@@ -294,8 +294,9 @@ def mechanisms_line():
     configs = sorted({k[0] for k in rows})
     second = sorted({f"{k[0]} {k[1]}" for k, r in rows.items()
                      if str(r.get("second_rise")) == "True"})
-    return (f"- Reversal mechanisms (§9, {len(configs)} configurations x {len(rows) // max(1, len(configs))} "
-            "heaps): a second rise of Z/L in reversal (the flume's stage iii) in "
+    heaps = len(rows) // max(1, len(configs))
+    return (f"- Reversal mechanisms (§9, {len(configs)} configurations x {heaps} heaps): a "
+            "second rise of Z/L in reversal (the flume's stage iii) in "
             + (", ".join(second) if second else "no run") + ".\n")
 
 
