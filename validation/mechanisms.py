@@ -602,9 +602,13 @@ def fine_line(configs, rows, tolerance):
     fine = tolerance / FINE_TOLERANCE_FACTOR
     counts = sorted({r["Z_stages_fine"] for r in rows.values()})
     rises = [f"{config} {case}" for (config, case), r in rows.items() if r["second_rise_fine"]]
+    stages = f"{counts[0]}" if len(counts) == 1 else f"{counts[0]} to {counts[-1]}"
     return (f"At a tolerance {FINE_TOLERANCE_FACTOR} times finer ({100 * fine:g} %) the reversal "
-            f"of Z/L has {' or '.join(str(c) for c in counts)} stages; a second rise in "
-            f"{', '.join(rises) if rises else 'no run'}.\n")
+            f"of Z/L has {stages} stages; a second rise in "
+            + (f"{len(rises)} runs ({', '.join(rises)}), made of moves of Z/L between "
+               f"{100 * fine:g} % and {100 * tolerance:g} % of its value, which the "
+               f"{100 * tolerance:g} % tolerance takes for noise"
+               if rises else "no run") + ".\n")
 
 
 def guard_lines(configs, rows):
