@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "dunes/app/fields.hpp"
+#include "dunes/app/memory_budget.hpp"
 #include "dunes/app/run.hpp"
 #include "dunes/diagnostics/shape.hpp"
 #include "dunes/diagnostics/timescale.hpp"
@@ -360,6 +361,9 @@ void BmiDunes::Initialize(std::string config_file) {
 }
 
 void BmiDunes::InitializeScene(const Scene& scene, const BmiOutput& output) {
+  // Before anything of the scene's size is built: FFTW's planner aborts, and HDF5 crashes, when
+  // an allocation fails inside them (as for `dunes run`, app/memory_budget.hpp).
+  require_memory(memory_budget(scene.params.model, worker_threads()));
   std::function<bool()> interrupted;
   double every = 0.1;
   if (run_) { // the interrupt check belongs to the driver, not to the scene

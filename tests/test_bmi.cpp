@@ -1,6 +1,9 @@
 // The BMI 2.0 of the dune model, one group per area: control, information, time, values, grids,
 // two instances at once, unknown names. Small scenes (64 cells): the file runs in about a second.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +16,7 @@
 
 #include "dunes/app/bmi.hpp"
 #include "dunes/app/fields.hpp"
+#include "dunes/app/memory_budget.hpp"
 #include "dunes/app/run.hpp"
 #include "dunes/base/grid.hpp"
 #include "dunes/simulation/simulation.hpp"
@@ -623,4 +627,44 @@ TEST(BmiControl, AFlowHistoryWithoutAScheduleIsRefusedWithTheKey) {
   }
   EXPECT_NE(message.find("spin_up_time"), std::string::npos) << message;
   EXPECT_NE(message.find("[[flow.phase]]"), std::string::npos) << message;
+}
+
+// Under an address-space limit too small for the scene, Initialize refuses it with the run's
+// message instead of building it (FFTW's planner would abort). In a child process, whose limit
+// the test sets; skipped under the sanitizers, which reserve terabytes of address space.
+TEST(BmiControl, AModelThatWouldNotFitIsRefusedBeforeItIsBuilt) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "a sanitized build cannot run under an address-space limit";
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  GTEST_SKIP() << "a sanitized build cannot run under an address-space limit";
+#endif
+#endif
+  const Scene wide = scene({"grid.nx=4096", "slices.ny=512", "slices.shear=full"});
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const dunes::MemoryBudget now = dunes::memory_budget(wide.params.model, 1);
+    // Room for the program as it is, not for 2 million cells of a full 3D bed (1.3 GB).
+    const rlim_t limit = static_cast<rlim_t>(now.needed - 650.0 * 4096 * 512 + 200e6);
+    const struct rlimit as { limit, limit };
+    setrlimit(RLIMIT_AS, &as);
+    try {
+      BmiDunes m;
+      m.InitializeScene(wide);
+    } catch (const dunes::MemoryError& e) {
+      _exit(std::string(e.what()).find("not enough memory for a full 3D run of 2097152 cells") ==
+                    std::string::npos
+                ? 2
+                : 0);
+    } catch (...) {
+      _exit(3);
+    }
+    _exit(1); // built
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << "the child ended by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "1: the model was built; 2: another message; 3: another "
+                                       "exception";
 }

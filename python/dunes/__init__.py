@@ -13,8 +13,8 @@
 ``dunes.Bmi`` is the Basic Model Interface 2.0 itself (CSDMS names, NumPy buffers).
 """
 
-from ._dunes import (Bmi, FileError, NumericalError, SceneError, fields, find_field, set_threads,
-                     threads, version)
+from ._dunes import (Bmi, FileError, NotEnoughMemory, NumericalError, SceneError, fields,
+                     find_field, set_threads, threads, version)
 from .model import Model, UnknownVariableError, variable_names
 from .output import open_run
 
@@ -22,6 +22,7 @@ __all__ = [
     "Bmi",
     "FileError",
     "Model",
+    "NotEnoughMemory",
     "NumericalError",
     "SceneError",
     "UnknownVariableError",

@@ -21,6 +21,7 @@
 
 #include "dunes/app/bmi.hpp"
 #include "dunes/app/fields.hpp"
+#include "dunes/app/memory_budget.hpp"
 #include "dunes/app/version.hpp"
 #include "dunes/base/parallel.hpp"
 #include "dunes/io/netcdf.hpp"
@@ -251,6 +252,8 @@ PYBIND11_MODULE(_dunes, mod) {
   py::register_exception<dunes::SceneError>(mod, "SceneError", PyExc_ValueError);
   py::register_exception<dunes::NumericalError>(mod, "NumericalError", PyExc_RuntimeError);
   py::register_exception<dunes::nc::Error>(mod, "FileError", PyExc_OSError);
+  // A scene too large for the process's memory, refused before it is built (a MemoryError).
+  py::register_exception<dunes::MemoryError>(mod, "NotEnoughMemory", PyExc_MemoryError);
 
   mod.def("version", [] { return std::string(dunes::version_string()); });
   mod.def(
