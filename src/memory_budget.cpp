@@ -73,6 +73,12 @@ double thread_stack_bytes() {
   return static_cast<double>(limit.rlim_cur);
 }
 
+// Keeps in `tightest` the smaller of it and `limit` (either may be none: no limit).
+void keep_tighter(std::optional<double>& tightest, std::optional<double> limit) {
+  if (limit)
+    tightest = tightest ? std::min(*tightest, *limit) : *limit;
+}
+
 // The smallest limit of `file` in the cgroup directory `base` + `path` and every one above it up
 // to `base`: a process is held by the tightest of its cgroup and its ancestors (a batch job's
 // cgroup inside a slice, a container's inside the machine's).
@@ -80,8 +86,7 @@ std::optional<double> tightest_limit(const std::string& base, std::string path,
                                      const std::string& file) {
   std::optional<double> tightest;
   while (true) {
-    if (const auto limit = cgroup_limit(base + path + "/" + file))
-      tightest = tightest ? std::min(*tightest, *limit) : *limit;
+    keep_tighter(tightest, cgroup_limit(base + path + "/" + file));
     if (path.empty() || path == "/")
       return tightest;
     path.erase(path.find_last_of('/')); // the parent ("/a/b" -> "/a", "/a" -> "")
@@ -95,10 +100,6 @@ std::optional<double> cgroup_memory_limit(const std::string& root) {
   const std::string v2 = root + "/sys/fs/cgroup", v1 = root + "/sys/fs/cgroup/memory";
   std::ifstream cgroups(root + "/proc/self/cgroup");
   std::optional<double> tightest;
-  auto take = [&](std::optional<double> limit) {
-    if (limit)
-      tightest = tightest ? std::min(*tightest, *limit) : *limit;
-  };
   std::string line;
   bool listed = false;
   while (std::getline(cgroups, line)) {
@@ -109,13 +110,13 @@ std::optional<double> cgroup_memory_limit(const std::string& root) {
     const std::string controllers = line.substr(first + 1, second - first - 1);
     const std::string path = line.substr(second + 1);
     if (controllers.empty())
-      take(tightest_limit(v2, path, "memory.max"));
+      keep_tighter(tightest, tightest_limit(v2, path, "memory.max"));
     else if (("," + controllers + ",").find(",memory,") != std::string::npos)
-      take(tightest_limit(v1, path, "memory.limit_in_bytes"));
+      keep_tighter(tightest, tightest_limit(v1, path, "memory.limit_in_bytes"));
   }
   if (!listed) {
-    take(cgroup_limit(v2 + "/memory.max"));
-    take(cgroup_limit(v1 + "/memory.limit_in_bytes"));
+    keep_tighter(tightest, cgroup_limit(v2 + "/memory.max"));
+    keep_tighter(tightest, cgroup_limit(v1 + "/memory.limit_in_bytes"));
   }
   return tightest;
 }

@@ -159,11 +159,8 @@ void require_sweep_memory(const SweepPlan& plan, unsigned jobs) {
     try {
       require_memory(budgets.back());
     } catch (const MemoryError& e) {
-      std::string what;
-      for (const auto& [key, value] : member.values)
-        what += (what.empty() ? "" : ", ") + key + " = " + value;
-      throw MemoryError(plan.spec.path + ": member " + std::to_string(member.index) + " (" + what +
-                        "): " + e.what());
+      throw MemoryError(plan.spec.path + ": member " + std::to_string(member.index) + " (" +
+                        sweep::member_values_text(member) + "): " + e.what());
     }
   }
   require_memory_together(std::move(budgets), jobs);

@@ -329,16 +329,20 @@ std::vector<Member> expand(const Spec& spec) {
   return members;
 }
 
+std::string member_values_text(const Member& member) {
+  std::string text;
+  for (const auto& [key, value] : member.values)
+    text += (text.empty() ? "" : ", ") + key + " = " + value;
+  return text;
+}
+
 void check_members(const Spec& spec, const std::vector<Member>& members) {
   for (const auto& member : members) {
     try {
       load_scene(spec.scene_path, member.overrides);
     } catch (const SceneError& e) {
-      std::string what;
-      for (const auto& [key, value] : member.values)
-        what += (what.empty() ? "" : ", ") + key + " = " + value;
-      throw SceneError(spec.path + ": member " + std::to_string(member.index) + " (" + what +
-                       ") is not a valid scene: " + e.what());
+      throw SceneError(spec.path + ": member " + std::to_string(member.index) + " (" +
+                       member_values_text(member) + ") is not a valid scene: " + e.what());
     }
   }
 }

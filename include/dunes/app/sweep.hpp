@@ -48,6 +48,9 @@ Spec load_sweep(const std::string& path);
 // equal lengths.
 std::vector<Member> expand(const Spec& spec);
 
+// A member's values as "key = value, ..." (its axes' keys), for messages that name it.
+std::string member_values_text(const Member& member);
+
 // Loads the base scene with every member's overrides, so that a contradiction (e.g. a heap
 // given both its mass and its length) is refused before anything runs.
 void check_members(const Spec& spec, const std::vector<Member>& members);
