@@ -68,6 +68,7 @@ add_library(dunes_model
   src/physics/oblique_saturation.cpp
   src/physics/exner.cpp
   src/physics/avalanche.cpp
+  src/physics/avalanche_lines.cpp
   src/physics/stability.cpp
   src/physics/transverse.cpp
   src/physics/flow_history.cpp

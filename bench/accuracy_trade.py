@@ -59,6 +59,8 @@ INTEGRATORS = {  # label -> --set overrides
                    "time.absolute_tolerance=1", "time.max_dh_repose_fraction=0.5"],
     "ros2 f 1": ['time.integrator="ros2"', "time.relative_tolerance=0.9",
                  "time.absolute_tolerance=1", "time.max_dh_repose_fraction=1"],
+    "ros2 f 2": ['time.integrator="ros2"', "time.relative_tolerance=0.9",
+                 "time.absolute_tolerance=1", "time.max_dh_repose_fraction=2"],
     "ros2 1e-3": ['time.integrator="ros2"', "time.relative_tolerance=1e-3",
                   "time.absolute_tolerance=1e-5", "time.max_dh_repose_fraction=1"],
     "ros2 defaults": ['time.integrator="ros2"'],  # 1e-4, 1e-6 m, f = 0.25

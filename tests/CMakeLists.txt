@@ -4,7 +4,7 @@ include(GoogleTest)
 # The tests of the model alone link the model's library alone: no symbol of the model may live in
 # the application library (the floors of docs/architecture.md).
 set(dunes_model_tests
-  test_archive test_breakdown test_bubble test_exner test_flow_history test_full_closure test_grid
+  test_archive test_avalanche_lines test_breakdown test_bubble test_exner test_flow_history test_full_closure test_grid
   test_initial test_largest test_linear_response test_model test_oblique_bubble test_oblique_flux test_oblique_saturation test_parallel test_saturation test_shear test_shear2d test_slice_closure
   test_stiff_flux test_transport test_transverse test_vectorised test_weng test_v1_v2_shear test_v3_saturation
   test_v4_linear_stability test_v6_avalanche test_v7_bubble test_v8_steady_dune test_v11_full_kernel

@@ -9,6 +9,7 @@
 
 #include "dunes/base/largest.hpp"
 #include "dunes/base/parallel.hpp"
+#include "dunes/physics/avalanche_lines.hpp"
 
 namespace dunes {
 
@@ -113,6 +114,7 @@ Avalanches::Avalanches(const BedLayout& l, const AvalancheSettings& s)
     touching_[filled[pairs_[k].b]++] = Index(k);
   }
   queued_.assign(pairs_.size(), 0);
+  line_moved_.assign(ny, 0.0);
   active_.reserve(pairs_.size());
   next_.reserve(pairs_.size());
   while ((std::size_t(1) << pair_bits_) < pairs_.size())
@@ -196,6 +198,19 @@ AvalancheReport Avalanches::relax(std::span<double> h, std::span<const double> f
   report.max_slope = steepest(h);
   if (report.max_slope <= settings_.tan_static)
     return report;
+  // Each row's faces first go straight to the lines the exchanges along x converge to (rows do
+  // not interact there, so they go over the threads); what is left (pairs across rows, faces
+  // held by the floor) goes to the exchanges.
+  const std::size_t nx = layout_.nx;
+  parallel_for(layout_.ny, [&](std::size_t j) {
+    line_moved_[j] = relax_row_to_lines(h.subspan(j * nx, nx), floor.subspan(j * nx, nx), limit_x_,
+                                        layout_.periodic_x)
+                         .moved;
+  });
+  for (double m : line_moved_)
+    report.moved += m;
+  report.sweeps = 1;
+  steepest(h);
   // Only pairs next to an exchange of the previous sweep can still be too steep, so each sweep
   // visits those (sorted, so sweeps alternate direction over the same order). Stop when every
   // slope is within a relative 1e-9 of the dynamic angle. The first sweep's pairs come from the
@@ -208,9 +223,9 @@ AvalancheReport Avalanches::relax(std::span<double> h, std::span<const double> f
       if (std::abs(h[r.b0 + i] - h[r.a0 + i]) > r.limit)
         active_.push_back(r.first + i);
   }
-  for (report.sweeps = 1; report.sweeps <= settings_.max_sweeps && !active_.empty();
-       ++report.sweeps) {
-    const bool forward = report.sweeps % 2 == 1; // alternate so sand runs down either side
+  for (int sweep = 1; sweep <= settings_.max_sweeps && !active_.empty(); ++sweep) {
+    ++report.sweeps;
+    const bool forward = sweep % 2 == 1; // alternate so sand runs down either side
     next_.clear();
     const Range all(active_);
     const auto y0 = std::lower_bound(all.begin(), all.end(), first_y_) - all.begin();

@@ -7,6 +7,8 @@
 // mirror-symmetric in y, so a bed symmetric about the domain's centre line stays symmetric: rows
 // relax along x one by one (rows do not interact there), then the pairs across rows in two
 // colours, each colour a set of pairs mapped onto itself by the mirror and applied at once.
+// Before the exchanges, each row's faces go straight to the lines the exchanges along x converge
+// to (avalanche_lines.hpp), which the exchanges need hundreds of sweeps to approach.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -72,6 +74,8 @@ private:
   std::vector<Index> active_, next_;
   unsigned pair_bits_ = 0; // pair indices are below 2^pair_bits_
   std::vector<unsigned char> queued_;
+  std::vector<double>
+      line_moved_; // by row, of the lines (summed in row order: same bits on any thread count)
 };
 
 // One row, for tests and callers without a model: relaxes a profile of spacing dx.
