@@ -40,6 +40,31 @@ std::size_t sweep_rows(const std::array<double*, Rows>& q,
   return limited;
 }
 
+// One row alone: where its cell is bare (no cover) and the flux does not grow across it, the
+// face keeps what it wants (its cap is exactly the face before), so such a stretch is passed at
+// a compare a cell instead of the recurrence's latency, with the same bits. On a flume's ring,
+// mostly bare floor, that is most of the row.
+template <>
+std::size_t sweep_rows<1>(const std::array<double*, 1>& rows,
+                          const std::array<const double*, 1>& covers, std::size_t n,
+                          double budget) {
+  double* q = rows[0];
+  const double* cover = covers[0];
+  std::size_t limited = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    while (i < n && cover[i] <= 0.0 && q[i + 1] <= q[i])
+      ++i;
+    if (i == n)
+      break;
+    const double cap = q[i] + std::max(0.0, cover[i]) * budget;
+    if (q[i + 1] > cap) {
+      q[i + 1] = std::max(0.0, cap);
+      ++limited;
+    }
+  }
+  return limited;
+}
+
 // On a ring the wrap face is both the first and the last: it is set to what the sweep left at
 // the end and the row swept again until the two agree (at most once per face).
 std::size_t settle_ring(std::span<double> q, std::span<const double> cover, double budget) {

@@ -63,6 +63,33 @@ std::array<double, K> sweep(const SweepRows<K>& rows, std::size_t n, const Sweep
   return gain;
 }
 
+// One row alone has no other recurrence to hide its latency behind. Where its cell is bare (the
+// eroding weight is 0: no cover, §4.4) and the flux is below saturation, the recurrence leaves the
+// flux exactly as it is (q + 0 (q_s − q) = q, the gain times 1), so such a stretch is written
+// without it: the same bits, at a compare a cell. On a flume's ring, mostly bare floor, that is
+// most of the row.
+template <>
+std::array<double, 1> sweep<1>(const SweepRows<1>& rows, std::size_t n, const SweepWeights& ws) {
+  const double *q_sat = rows.q_sat[0], *eroding = rows.eroding_weight[0];
+  double* q = rows.q[0];
+  double q_in = q[0], gain = 1.0;
+  for (std::size_t i = 0; i < n;) {
+    const double target = q_sat[i];
+    if (ws.fades && target > q_in && eroding[i] == 0.0) {
+      q_in += 0.0; // as the recurrence leaves it: a -0 becomes +0
+      for (; i < n && q_sat[i] > q_in && eroding[i] == 0.0; ++i)
+        q[i + 1] = q_in;
+      continue;
+    }
+    const double w = target > q_in ? (ws.fades ? eroding[i] : ws.beta) : ws.beta_dep;
+    q_in += w * (target - q_in);
+    q[i + 1] = q_in;
+    gain *= 1.0 - w;
+    ++i;
+  }
+  return {gain};
+}
+
 // Rows relaxed together: enough independent recurrences to fill the pipelines.
 constexpr std::size_t interleaved_rows = relaxed_together;
 
