@@ -55,3 +55,32 @@ TEST(Exner, RowsAreLimitedExactlyAsEachRowAlone) {
       ASSERT_EQ(together[k], alone[k]) << "face " << k << (periodic ? " (ring)" : " (open)");
   }
 }
+
+TEST(Exner, ABareStretchIsLimitedExactlyAsSideBySideRows) {
+  // Rows of four (swept side by side) and one (which passes bare cells under a flux that does
+  // not grow without the recurrence): long stretches of bare floor under a flux that falls, is
+  // constant and rises there; every face the same, bit for bit, with faces limited on both.
+  const std::size_t nx = 120, rows = 5;
+  const double dx = 0.01, dt = 0.5;
+  std::vector<double> q(rows * (nx + 1)), cover(rows * nx);
+  for (std::size_t j = 0; j < rows; ++j)
+    for (std::size_t i = 0; i <= nx; ++i) {
+      const double x = static_cast<double>(i) / static_cast<double>(nx);
+      q[j * (nx + 1) + i] =
+          i > 40 && i < 70 ? 2e-5 : 1e-5 * (1.5 + std::sin(6.0 * x + 0.3 * static_cast<double>(j)));
+    }
+  for (std::size_t j = 0; j < rows; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      cover[j * nx + i] = (i > 20 + j && i < 90) ? 0.0 : 2e-5;
+  for (const bool periodic : {true, false}) {
+    std::vector<double> together = q, alone = q;
+    std::size_t limited = 0;
+    for (std::size_t j = 0; j < rows; ++j)
+      limited += limit_to_sand_cover(std::span(alone).subspan(j * (nx + 1), nx + 1),
+                                     std::span(cover).subspan(j * nx, nx), dx, dt, periodic);
+    EXPECT_GT(limited, rows) << "the case must limit faces in every row";
+    EXPECT_EQ(limit_rows_to_sand_cover(together, cover, nx, dx, dt, periodic), limited);
+    for (std::size_t k = 0; k < q.size(); ++k)
+      ASSERT_EQ(together[k], alone[k]) << "face " << k << (periodic ? " (ring)" : " (open)");
+  }
+}

@@ -154,3 +154,34 @@ TEST(Saturation, RowsRelaxedTogetherEqualEachRowAlone) {
     }
   }
 }
+
+TEST(Saturation, ABareStretchPassesTheFluxOnAsTheRecurrenceDoes) {
+  // Rows with a band of bare floor (no cover: erosion off) where the flux is below q_s, which a
+  // row swept alone passes without the recurrence: its faces equal those of the same rows swept
+  // side by side (which take the recurrence everywhere) bit for bit, and a ring still closes on
+  // its fixed point.
+  const std::size_t nx = 96, rows = 5;
+  std::vector<double> q_sat, cover;
+  std::vector<Ring> bare;
+  for (std::size_t r = 0; r < rows; ++r) {
+    Ring ring(nx, 0.0, 0.0, 0.1 * static_cast<double>(r));
+    const std::size_t from = 10 + 7 * r, to = 60 + 5 * r;
+    std::fill(ring.cover.begin() + std::ptrdiff_t(from), ring.cover.begin() + std::ptrdiff_t(to),
+              0.0);
+    q_sat.insert(q_sat.end(), ring.q_sat.begin(), ring.q_sat.end());
+    cover.insert(cover.end(), ring.cover.begin(), ring.cover.end());
+    bare.push_back(ring);
+  }
+  const SaturationSettings s = bare.front().settings;
+  for (const bool periodic : {true, false}) {
+    std::vector<double> together(rows * (nx + 1)), work(relax_flux_work_size(nx));
+    relax_flux_rows(q_sat, cover, nx, s, periodic, 3e-5, together, work);
+    for (std::size_t r = 0; r < rows; ++r) {
+      std::vector<double> alone(nx + 1);
+      relax_flux(bare[r].q_sat, bare[r].cover, s, periodic, 3e-5, alone);
+      for (std::size_t i = 0; i <= nx; ++i)
+        ASSERT_EQ(together[r * (nx + 1) + i], alone[i]) << "row " << r << " face " << i;
+    }
+  }
+  expect_exact_ring_flux(bare.back());
+}
