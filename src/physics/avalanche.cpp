@@ -202,10 +202,18 @@ AvalancheReport Avalanches::relax(std::span<double> h, std::span<const double> f
   // not interact there, so they go over the threads); what is left (pairs across rows, faces
   // held by the floor) goes to the exchanges.
   const std::size_t nx = layout_.nx;
+  // A row's pairs along x are its first runs (the row, then its seam on a ring); a row none of
+  // whose pairs steepest() found beyond the drop has no face to relax.
+  const std::size_t runs_per_row = layout_.periodic_x ? 2 : 1;
   parallel_for(layout_.ny, [&](std::size_t j) {
-    line_moved_[j] = relax_row_to_lines(h.subspan(j * nx, nx), floor.subspan(j * nx, nx), limit_x_,
-                                        layout_.periodic_x)
-                         .moved;
+    line_moved_[j] = 0.0;
+    bool steep = false;
+    for (std::size_t k = j * runs_per_row; k < (j + 1) * runs_per_row; ++k)
+      steep = steep || runs_[k].largest_drop > runs_[k].limit;
+    if (steep)
+      line_moved_[j] = relax_row_to_lines(h.subspan(j * nx, nx), floor.subspan(j * nx, nx),
+                                          limit_x_, layout_.periodic_x)
+                           .moved;
   });
   for (double m : line_moved_)
     report.moved += m;
