@@ -323,7 +323,7 @@ std::vector<ParamSpec> build_table() {
          "dynamic angle of repose: avalanches relax slopes down to it", "§5.2",
          [](SceneParams& p) -> double& { return p.model.avalanche.dynamic_angle_deg; }),
     integer("avalanche", "max_sweeps", "1", closed(1, 1000000),
-            "most relaxation sweeps per step", "§5.2",
+            "most exchange sweeps per step, after each row's faces are relaxed as lines", "§5.2",
             [](SceneParams& p) -> int& { return p.model.avalanche.max_sweeps; }),
     // [time]
     real("time", "duration", "s", closed(shortest_time, 1e12),
