@@ -8,6 +8,7 @@
 #include <numeric>
 #include <vector>
 
+#include "dunes/physics/avalanche.hpp"
 #include "dunes/physics/avalanche_lines.hpp"
 
 using namespace dunes;
@@ -163,4 +164,43 @@ TEST(AvalancheLines, SlopesWithinTheDropAreLeftAlone) {
   const auto r = relax_row_to_lines(h, floor, drop, false);
   EXPECT_EQ(h, start);
   EXPECT_EQ(r.moved, 0.0);
+}
+
+TEST(AvalancheLines, AFaceSpanningAWholeOpenRowRelaxes) {
+  // The shortest open rows: a face may reach both ends (only a ring's face has no top or toe).
+  const std::vector<std::vector<double>> rows = {{1e-3, 0.0}, {1e-3, 0.0, 0.0}};
+  for (const auto& start : rows) {
+    auto h = start;
+    const std::vector<double> floor(h.size(), 0.0);
+    const auto r = relax_row_to_lines(h, floor, drop, false);
+    EXPECT_FALSE(r.left_steep) << h.size() << " cells";
+    EXPECT_LE(steepest_drop(h, false), drop * (1.0 + 1e-9)) << h.size() << " cells";
+    EXPECT_NEAR(total(h), total(start), 1e-18);
+    auto exchanges = start;
+    exchange_until_converged(exchanges, floor, false);
+    EXPECT_LT(largest_difference(h, exchanges), 1e-15) << h.size() << " cells";
+  }
+}
+
+TEST(AvalancheLines, TheModelsRelaxationTakesARowWhoseOnlySteepPairIsItsSeam) {
+  // Three rows of a sliced ring, far apart across (no pair across rows is steep): the middle one
+  // rises along x by 0.9 of the drop a cell, so that its one steep pair is the seam's. Relaxed by
+  // the model's avalanches it is the row relaxed by lines alone, bit for bit, and the other rows
+  // are untouched: the pass finds the row by its seam's run.
+  const std::size_t nx = 64, ny = 3;
+  const AvalancheSettings glass{std::tan(26.0 * M_PI / 180), std::tan(24.0 * M_PI / 180), 500};
+  std::vector<double> h(nx * ny, 0.02), floor(nx * ny, 0.0);
+  for (std::size_t i = 0; i < nx; ++i)
+    h[nx + i] = 0.02 + 0.9 * drop * double(i);
+  std::vector<double> alone(h.begin() + nx, h.begin() + 2 * nx);
+  relax_row_to_lines(alone, std::vector<double>(nx, 0.0), drop, true);
+  Avalanches avalanches({nx, ny, dx, 1.0, true, false}, glass);
+  const auto before = h;
+  const auto r = avalanches.relax(h, floor);
+  EXPECT_GT(r.moved, 0.0);
+  for (std::size_t i = 0; i < nx; ++i) {
+    ASSERT_EQ(h[nx + i], alone[i]) << "cell " << i;
+    ASSERT_EQ(h[i], before[i]);
+    ASSERT_EQ(h[2 * nx + i], before[2 * nx + i]);
+  }
 }

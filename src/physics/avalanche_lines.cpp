@@ -23,7 +23,8 @@ struct RowWalk {
 
 // The face whose top is at position `top` and which falls along d by more than `drop` in its
 // first pair: grown to the line that holds its sand and meets its neighbours within the drop,
-// then written, unless a cell of it would go below its floor or it would cover the whole ring.
+// then written, unless a cell of it would go below its floor or it would go all round a ring
+// (an open row's face may span the whole row).
 // Returns the number of cells of the face (0: left as it was) and adds the sand moved.
 long relax_face(const RowWalk& w, long top, int d, double drop, double& moved, bool& left) {
   const double steep = drop * (1.0 + tolerance);
@@ -32,7 +33,7 @@ long relax_face(const RowWalk& w, long top, int d, double drop, double& moved, b
   auto first = [&] { return (sum + drop * 0.5 * double(m) * double(m - 1)) / double(m); };
   for (bool grown = true; grown;) {
     grown = false;
-    if (m >= w.n()) {
+    if (w.periodic && m >= w.n()) { // a face all round a ring has no top or toe
       left = true;
       return 0;
     }
@@ -103,6 +104,7 @@ RowLines relax_row_to_lines(std::span<double> h, std::span<const double> floor, 
     if (!any)
       return r;
   }
+  r.left_steep = true; // the last pass still wrote a face: what it steepened is the exchanges'
   return r;
 }
 

@@ -75,9 +75,10 @@ std::array<double, 1> sweep<1>(const SweepRows<1>& rows, std::size_t n, const Sw
   double q_in = q[0], gain = 1.0;
   for (std::size_t i = 0; i < n;) {
     const double target = q_sat[i];
-    if (ws.fades && target > q_in && eroding[i] == 0.0) {
+    // (An infinite q_s is left to the recurrence, whose 0 * inf makes the NaN it should.)
+    if (ws.fades && target > q_in && target < HUGE_VAL && eroding[i] == 0.0) {
       q_in += 0.0; // as the recurrence leaves it: a -0 becomes +0
-      for (; i < n && q_sat[i] > q_in && eroding[i] == 0.0; ++i)
+      for (; i < n && q_sat[i] > q_in && q_sat[i] < HUGE_VAL && eroding[i] == 0.0; ++i)
         q[i + 1] = q_in;
       continue;
     }

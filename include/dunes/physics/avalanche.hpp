@@ -29,7 +29,8 @@ struct BedLayout {
 };
 
 struct AvalancheReport {
-  int sweeps = 0;         // Gauss-Seidel sweeps done (0: nothing exceeded the static angle)
+  int sweeps = 0; // the line pass (1) and the exchanges' sweeps after it (0: nothing exceeded the
+                  // static angle)
   double moved = 0.0;     // sum of exchanged heights (m)
   double max_slope = 0.0; // steepest remaining slope
 };

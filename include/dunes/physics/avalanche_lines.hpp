@@ -20,8 +20,9 @@ struct RowLines {
 };
 
 // Relaxes every face of the row h (m) steeper than `drop` between neighbours (m) to lines of that
-// drop, over the floor; a periodic row's faces may cross its seam. A face whose line would take
-// a cell below its floor is left as it was (`left_steep`); so is what a few passes leave.
+// drop, over the floor; a periodic row's faces may cross its seam. Left as they were, with
+// `left_steep` set: a face whose line would take a cell below its floor, one that would go all
+// round a ring, and whatever eight passes over the row (a line may steepen its neighbour) leave.
 RowLines relax_row_to_lines(std::span<double> h, std::span<const double> floor, double drop,
                             bool periodic);
 
