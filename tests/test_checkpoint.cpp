@@ -183,7 +183,7 @@ TEST(Checkpoint, ARestartInAStoppedPhaseMeasuresTheDuneOfTheLastMovingFlow) {
       continue;
     const std::span<const double> bed_then(h.data() + r * cells, cells);
     const Planform facing =
-        measure_planform(bed_then, bed.floor, grid.nx, grid.dx, 0.2 / 8, -1, edge);
+        measure_planform(bed_then, bed.floor, grid.nx, grid.dx, 0.2 / 8, -1, edge, grid.periodic());
     EXPECT_EQ(horns[r], facing.horn_mean) << "record " << r;
     ++stopped;
   }

@@ -137,7 +137,7 @@ TEST(DiagnosticsSampler, AStoppedPhaseMeasuresTheHornsOfTheDuneOfTheLastMovingFl
   auto horns = [&](const Simulation& s, int direction) {
     const Grid1D& g = s.model().grid();
     return measure_planform(s.state().h, s.model().floor(), g.nx, g.dx, s.model().slice_width(),
-                            direction, edge)
+                            direction, edge, g.periodic())
         .horn_mean;
   };
   std::vector<double> reversed, forward; // the stopped phase's, facing -x and +x

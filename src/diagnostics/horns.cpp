@@ -3,6 +3,7 @@
 #include "dunes/diagnostics/subcell.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -13,23 +14,68 @@ namespace dunes {
 // edges where the thickest cover of a row does. A horn tip that creeps forward by a fraction of
 // a cell then lengthens the horn by that fraction, so a plateau of the horn length is not
 // blurred by whole-cell jumps.
+namespace {
+
+// On a ring along x, the column the measurement starts from: the middle of the longest run of
+// columns (round the ring) with the fewest footprint cells, none for a dune that does not wrap.
+// Measured from there, a dune across the ring's seam is one dune, and what lies beyond that gap
+// (the streaks its horns shed, which may wrap round to its upstream side) is not ahead of it.
+std::size_t seam_in_widest_gap(std::size_t nx, std::size_t ny,
+                               const std::function<bool(std::size_t, std::size_t)>& footprint) {
+  std::vector<std::size_t> cells(nx, 0);
+  for (std::size_t i = 0; i < nx; ++i)
+    for (std::size_t j = 0; j < ny; ++j)
+      cells[i] += footprint(i, j) ? 1 : 0;
+  const std::size_t fewest = *std::min_element(cells.begin(), cells.end());
+  if (std::all_of(cells.begin(), cells.end(), [&](std::size_t c) { return c == fewest; }))
+    return 0;
+  // Runs round the ring, from the first column after one that is not among the fewest.
+  std::size_t start = 0;
+  while (cells[start] == fewest)
+    ++start;
+  std::size_t best_from = 0, best_length = 0, from = 0, length = 0;
+  for (std::size_t n = 1; n <= nx; ++n) {
+    const std::size_t i = (start + n) % nx;
+    if (cells[i] == fewest) {
+      if (length++ == 0)
+        from = i;
+      if (length > best_length) {
+        best_length = length;
+        best_from = from;
+      }
+    } else {
+      length = 0;
+    }
+  }
+  return (best_from + best_length / 2) % nx;
+}
+
+} // namespace
+
 Planform measure_planform(std::span<const double> h, std::span<const double> floor, std::size_t nx,
-                          double dx, double dy, int direction, double edge_height) {
+                          double dx, double dy, int direction, double edge_height,
+                          bool periodic_x) {
   const std::size_t ny = h.size() / nx;
   Planform p;
   double base = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < h.size(); ++k)
     base = std::min(base, h[k] - floor[k]);
   base = std::max(0.0, base);
+  // Columns are counted from `origin` (0 on an open bed): column i is the bed's (origin + i) mod
+  // nx.
+  std::size_t origin = 0;
   auto thickness = [&](std::size_t i, std::size_t j) {
-    const std::size_t k = j * nx + i;
+    const std::size_t k = j * nx + (origin + i) % nx;
     return h[k] - floor[k] - base;
   };
+  if (periodic_x)
+    origin = seam_in_widest_gap(
+        nx, ny, [&](std::size_t i, std::size_t j) { return thickness(i, j) > edge_height; });
   std::size_t top = 0;
   for (std::size_t k = 1; k < h.size(); ++k)
     if (h[k] - floor[k] > h[top] - floor[top])
       top = k;
-  const std::size_t ci = top % nx, cj = top / nx;
+  const std::size_t ci = (top % nx + nx - origin) % nx, cj = top / nx;
   if (!(thickness(ci, cj) > edge_height))
     return p;
   p.found = true;
@@ -37,7 +83,9 @@ Planform measure_planform(std::span<const double> h, std::span<const double> flo
   if (ci > 0 && ci + 1 < nx)
     crest_offset =
         parabolic_peak(thickness(ci - 1, cj), thickness(ci, cj), thickness(ci + 1, cj)).offset;
-  p.crest_x = (static_cast<double>(ci) + 0.5 + crest_offset) * dx;
+  // Where the crest is, along the bed's own x (the reaches below are differences, frame-free).
+  p.crest_x = (static_cast<double>(top % nx) + 0.5 + crest_offset) * dx;
+  const double crest_in_frame = (static_cast<double>(ci) + 0.5 + crest_offset) * dx;
   p.crest_y = (static_cast<double>(cj) + 0.5) * dy;
 
   const long step = direction < 0 ? -1 : 1;
@@ -55,7 +103,7 @@ Planform measure_planform(std::span<const double> h, std::span<const double> flo
       if (next >= 0 && next < static_cast<long>(nx))
         frac = edge_crossing(e0, thickness(static_cast<std::size_t>(next), j), edge_height);
       const double x = (static_cast<double>(i) + 0.5 + frac * sign) * dx;
-      furthest = sign * (x - p.crest_x);
+      furthest = sign * (x - crest_in_frame);
       break;
     }
     return furthest;

@@ -100,7 +100,7 @@ Planform DiagnosticsSampler::planform(const Simulation& s) const {
   const SlicedModel& model = s.model();
   const Grid1D& grid = model.grid();
   return measure_planform(s.state().h, model.floor(), grid.nx, grid.dx, model.slice_width(),
-                          model.last_moving_direction(), settings_.edge_height);
+                          model.last_moving_direction(), settings_.edge_height, grid.periodic());
 }
 
 void DiagnosticsSampler::serialize(Archive& a) {

@@ -3,8 +3,10 @@
 // footprint is where the sand stands more than `edge_height` above the thinnest cover; the horn
 // on each side of the crest line reaches as far downstream as the footprint does on that side,
 // and its length is measured from the crest along the flow. Crest, tips and lateral edges are
-// interpolated between cells (subcell.hpp), so the lengths move continuously with the bed. A
-// dune that wraps around a periodic x axis is not handled (barchan scenes use an open domain).
+// interpolated between cells (subcell.hpp), so the lengths move continuously with the bed. On a
+// bed periodic in x the columns are counted from the middle of the widest gap of the footprint,
+// so that a dune across the seam is measured whole and what lies beyond the gap is not ahead of
+// it; an open bed is measured from its first column.
 #include <cstddef>
 #include <span>
 
@@ -20,6 +22,6 @@ struct Planform {
 };
 
 Planform measure_planform(std::span<const double> h, std::span<const double> floor, std::size_t nx,
-                          double dx, double dy, int direction, double edge_height);
+                          double dx, double dy, int direction, double edge_height, bool periodic_x);
 
 } // namespace dunes
