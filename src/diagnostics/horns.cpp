@@ -3,29 +3,20 @@
 #include "dunes/diagnostics/subcell.hpp"
 
 #include <algorithm>
-#include <functional>
 #include <limits>
 #include <vector>
 
 namespace dunes {
 
-// Positions are interpolated between cell centres (subcell.hpp): the crest by a parabola along
-// x, each row's downstream edge where its thickness crosses the edge height, and the lateral
-// edges where the thickest cover of a row does. A horn tip that creeps forward by a fraction of
-// a cell then lengthens the horn by that fraction, so a plateau of the horn length is not
-// blurred by whole-cell jumps.
 namespace {
 
 // On a ring along x, the column the measurement starts from: the middle of the longest run of
 // columns (round the ring) with the fewest footprint cells, none for a dune that does not wrap.
 // Measured from there, a dune across the ring's seam is one dune, and what lies beyond that gap
 // (the streaks its horns shed, which may wrap round to its upstream side) is not ahead of it.
-std::size_t seam_in_widest_gap(std::size_t nx, std::size_t ny,
-                               const std::function<bool(std::size_t, std::size_t)>& footprint) {
-  std::vector<std::size_t> cells(nx, 0);
-  for (std::size_t i = 0; i < nx; ++i)
-    for (std::size_t j = 0; j < ny; ++j)
-      cells[i] += footprint(i, j) ? 1 : 0;
+// `cells` holds each column's number of footprint cells.
+std::size_t seam_in_widest_gap(const std::vector<std::size_t>& cells) {
+  const std::size_t nx = cells.size();
   const std::size_t fewest = *std::min_element(cells.begin(), cells.end());
   if (std::all_of(cells.begin(), cells.end(), [&](std::size_t c) { return c == fewest; }))
     return 0;
@@ -52,6 +43,11 @@ std::size_t seam_in_widest_gap(std::size_t nx, std::size_t ny,
 
 } // namespace
 
+// Positions are interpolated between cell centres (subcell.hpp): the crest by a parabola along
+// x, each row's downstream edge where its thickness crosses the edge height, and the lateral
+// edges where the thickest cover of a row does. A horn tip that creeps forward by a fraction of
+// a cell then lengthens the horn by that fraction, so a plateau of the horn length is not
+// blurred by whole-cell jumps.
 Planform measure_planform(std::span<const double> h, std::span<const double> floor, std::size_t nx,
                           double dx, double dy, int direction, double edge_height,
                           bool periodic_x) {
@@ -68,9 +64,13 @@ Planform measure_planform(std::span<const double> h, std::span<const double> flo
     const std::size_t k = j * nx + (origin + i) % nx;
     return h[k] - floor[k] - base;
   };
-  if (periodic_x)
-    origin = seam_in_widest_gap(
-        nx, ny, [&](std::size_t i, std::size_t j) { return thickness(i, j) > edge_height; });
+  if (periodic_x) {
+    std::vector<std::size_t> footprint(nx, 0);
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i)
+        footprint[i] += thickness(i, j) > edge_height ? 1 : 0;
+    origin = seam_in_widest_gap(footprint);
+  }
   std::size_t top = 0;
   for (std::size_t k = 1; k < h.size(); ++k)
     if (h[k] - floor[k] > h[top] - floor[top])

@@ -218,7 +218,8 @@ AvalancheReport Avalanches::relax(std::span<double> h, std::span<const double> f
   for (double m : line_moved_)
     report.moved += m;
   report.sweeps = 1;
-  steepest(h);
+  if (report.moved > 0.0) // the lines changed the bed: the runs' largest drops anew
+    steepest(h);
   // Only pairs next to an exchange of the previous sweep can still be too steep, so each sweep
   // visits those (sorted, so sweeps alternate direction over the same order). Stop when every
   // slope is within a relative 1e-9 of the dynamic angle. The first sweep's pairs come from the

@@ -11,7 +11,7 @@ namespace {
 // 1e-9, physics.md §5.2), so that a line's rounding never starts another face.
 constexpr double tolerance = 1e-9;
 
-// The cells of one row along a direction d = ±1, wrapping on a ring.
+// The cells of one row by position, wrapping on a ring.
 struct RowWalk {
   std::span<double> h;
   std::span<const double> floor;
@@ -90,7 +90,7 @@ RowLines relax_row_to_lines(std::span<double> h, std::span<const double> floor, 
           break;
         }
     bool any = false;
-    for (long k = 0; k < pairs;) {
+    for (long k = 0; k < pairs; ++k) { // a face's own pairs are at the drop now: passed at once
       const long a = start + k;
       const double fall = h[w.cell(a)] - h[w.cell(a + 1)];
       long cells = 0;
@@ -99,7 +99,6 @@ RowLines relax_row_to_lines(std::span<double> h, std::span<const double> floor, 
       else if (-fall > steep)
         cells = relax_face(w, a + 1, -1, drop, r.moved, r.left_steep);
       any = any || cells > 0;
-      ++k; // a face's own pairs are at the drop now: the scan passes them at once
     }
     if (!any)
       return r;

@@ -40,10 +40,10 @@ std::size_t sweep_rows(const std::array<double*, Rows>& q,
   return limited;
 }
 
-// One row alone: where its cell is bare (no cover) and the flux does not grow across it, the
-// face keeps what it wants (its cap is exactly the face before), so such a stretch is passed at
-// a compare a cell instead of the recurrence's latency, with the same bits. On a flume's ring,
-// mostly bare floor, that is most of the row.
+// One row alone (the floor limit of §4.4): where its cell is bare (no cover) and the flux does
+// not grow across it, the face keeps what it wants (its cap is exactly the face before), so such
+// a stretch is passed at a compare a cell instead of the recurrence's latency, with the same
+// bits. On a flume's ring, mostly bare floor, that is most of the row.
 template <>
 std::size_t sweep_rows<1>(const std::array<double*, 1>& rows,
                           const std::array<const double*, 1>& covers, std::size_t n,

@@ -73,12 +73,16 @@ std::array<double, 1> sweep<1>(const SweepRows<1>& rows, std::size_t n, const Sw
   const double *q_sat = rows.q_sat[0], *eroding = rows.eroding_weight[0];
   double* q = rows.q[0];
   double q_in = q[0], gain = 1.0;
+  // A bare cell under a flux below its (finite) saturation; an infinite q_s is left to the
+  // recurrence, whose 0 * inf makes the NaN it should.
+  auto passes_on = [&](std::size_t i) {
+    return eroding[i] == 0.0 && q_sat[i] > q_in && q_sat[i] < HUGE_VAL;
+  };
   for (std::size_t i = 0; i < n;) {
     const double target = q_sat[i];
-    // (An infinite q_s is left to the recurrence, whose 0 * inf makes the NaN it should.)
-    if (ws.fades && target > q_in && target < HUGE_VAL && eroding[i] == 0.0) {
+    if (ws.fades && passes_on(i)) {
       q_in += 0.0; // as the recurrence leaves it: a -0 becomes +0
-      for (; i < n && q_sat[i] > q_in && q_sat[i] < HUGE_VAL && eroding[i] == 0.0; ++i)
+      for (; i < n && passes_on(i); ++i)
         q[i + 1] = q_in;
       continue;
     }
